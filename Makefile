@@ -1,0 +1,44 @@
+# Targets are named for what a person wants; file dependencies make edits rebuild only what they touch.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+ASSIGNMENT ?= data/homework.yaml
+EDITION ?= en
+ENGINE ?= typst
+# The output folder is the file's `name:` (a top-level plain scalar), else its stem; read without Python.
+NAME := $(or $(shell sed -n 's/^name:[[:space:]]*["'\'']\{0,1\}\([A-Za-z0-9][A-Za-z0-9_.-]*\).*/\1/p' $(ASSIGNMENT) 2>/dev/null | head -n 1),$(basename $(notdir $(ASSIGNMENT))))
+OUT := report/$(NAME)
+SOURCES := $(wildcard derivations/*.py derivations/*/*.py)
+
+.PHONY: report results test bench clean setup
+.DEFAULT_GOAL := report
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml requirements.lock
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' 2>/dev/null || { \
+	  echo "error: Python 3.11 or newer is needed as '$(PYTHON)' (run: make PYTHON=python3.11 ...)" >&2; exit 2; }
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV) 2>/dev/null || { rm -rf $(VENV); \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "setup: installing Debian's python3-venv" && apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null && $(PYTHON) -m venv $(VENV); \
+	  else echo "error: '$(PYTHON) -m venv' failed: install Debian's python3-venv (apt-get install python3-venv)" >&2; exit 2; fi; }
+	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[test]'
+	@touch $@
+
+results: $(OUT)/results.json
+
+$(OUT)/results.json: $(ASSIGNMENT) $(SOURCES) $(STAMP)
+	$(PY) -m derivations results $(ASSIGNMENT) --out $(OUT)
+
+report: results
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) -m derivations.bench --out bench.md
+
+clean:
+	rm -rf report/*/ .pytest_cache

@@ -1,0 +1,27 @@
+# The redundancy-resolution homework: a planar arm of three uniform links at rest must give its end
+# effector the acceleration p̈; q̈ is chosen by each cost below, and τ follows from the dynamics.
+# The pose and p̈ are not stated in the submission; its numeric H(q) and G(q) imply them (see the
+# report's "Problem" section).
+name: homework
+title: Redundancy resolution of a three-link planar arm
+description: >-
+  A planar arm of three identical uniform links (length l, mass m) moves in a vertical plane under
+  gravity. At rest in the pose q, its end effector must accelerate with p̈. The arm has three joints
+  for two task coordinates, so q̈ is chosen to minimise a cost; the joint torques follow from
+  τ = M(q) q̈ + C(q, q̇) q̇ + g(q).
+parameters:
+  l: {value: 1.0, unit: m, description: link length}
+  m: {value: 1.0, unit: kg, description: link mass}
+  g: {value: 9.81, unit: m/s^2, description: gravitational acceleration}
+robot:
+  gravity: [0, -g]
+  links:
+    - {length: l, mass: m}
+    - {length: l, mass: m}
+    - {length: l, mass: m, com: l/2, inertia: m*l**2/12}
+state:
+  q: [-pi/4, pi/2, -pi/2]
+  qd: [0, 0, 0]
+task:
+  pdd: [-1, 0]
+costs: [joint, absolute, inertia, torque]

@@ -1,0 +1,400 @@
+"""The assignment file: YAML in, a validated, immutable description of the problem out.
+
+Every value keeps the line it came from, so that an error names the file, the key and the line.
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import sympy as sp
+import yaml
+
+from .errors import InputError
+from .expressions import ACCEPTED, parse_expression
+
+BUILTIN_COSTS = ("joint", "absolute", "inertia", "torque")
+TOP_KEYS = {"name", "title", "description", "parameters", "robot", "state", "task", "costs"}
+NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+SYMBOL_PATTERN = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+RESERVED = {"pi", "q", "qd", "qdd", "t", "E", "I"}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    symbol: sp.Symbol
+    value: sp.Expr | None  # exact; None keeps the symbol symbolic everywhere
+    unit: str = ""
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Link:
+    """A rigid link: joint-to-joint length, mass, centre of mass along the link, inertia about it."""
+    length: sp.Expr
+    mass: sp.Expr
+    com: sp.Expr
+    inertia: sp.Expr
+
+
+@dataclass(frozen=True)
+class Robot:
+    links: tuple[Link, ...]
+    gravity: tuple[sp.Expr, sp.Expr]
+
+    @property
+    def dof(self) -> int:
+        return len(self.links)
+
+
+@dataclass(frozen=True)
+class Cost:
+    """A cost on q̈: ½ q̈ᵀ W q̈ (kind 'acceleration') or ½ τᵀ W τ (kind 'torque').
+
+    `weight` is None for the costs whose weight depends on the model: joint (W = I),
+    absolute (W = AᵀA) and inertia (W = M(q)); torque without a weight has W = I.
+    """
+    id: str
+    kind: str  # "acceleration" | "torque"
+    rule: str  # "joint" | "absolute" | "inertia" | "torque" | "weight" | "torque_weight"
+    weight: sp.Matrix | None = None
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class Assignment:
+    name: str
+    title: str
+    description: str
+    parameters: dict[str, Parameter]
+    robot: Robot
+    q: tuple[sp.Expr, ...]
+    qd: tuple[sp.Expr, ...]
+    pdd: tuple[sp.Expr, sp.Expr]
+    costs: tuple[Cost, ...]
+    source: str  # the path as given
+    sha256: str
+    lines: dict[str, int]  # key path -> line in the source
+
+    @property
+    def symbols(self) -> dict[str, sp.Symbol]:
+        return {name: p.symbol for name, p in self.parameters.items()}
+
+    @property
+    def values(self) -> dict[sp.Symbol, sp.Expr]:
+        """Exact values of the parameters that have one (for numeric tables)."""
+        return {p.symbol: p.value for p in self.parameters.values() if p.value is not None}
+
+    def fail(self, key: str, message: str, accepted: str | None = None) -> InputError:
+        return InputError(message, file=self.source, key=key, line=self.lines.get(key),
+                          accepted=accepted)
+
+
+# --- YAML with line numbers -------------------------------------------------------------------
+
+class _Tree:
+    """Plain data from a YAML node tree, plus the line of every key path."""
+
+    def __init__(self, source: str):
+        self.source = source
+        self.lines: dict[str, int] = {}
+
+    def build(self, node: yaml.Node, path: str) -> Any:
+        self.lines.setdefault(path, node.start_mark.line + 1)
+        if isinstance(node, yaml.MappingNode):
+            out: dict[str, Any] = {}
+            for key_node, value_node in node.value:
+                if not isinstance(key_node, yaml.ScalarNode):
+                    raise self.error(path, key_node, "keys must be plain names")
+                key = key_node.value
+                if key in out:
+                    raise self.error(path, key_node, f"duplicate key {key!r}")
+                child = f"{path}.{key}" if path else key
+                self.lines[child] = key_node.start_mark.line + 1
+                out[key] = self.build(value_node, child)
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(item, f"{path}[{i}]") for i, item in enumerate(node.value)]
+        return self.scalar(node, path)
+
+    def scalar(self, node: yaml.ScalarNode, path: str) -> Any:
+        tag = node.tag
+        if tag.endswith(":null"):
+            return None
+        if tag.endswith(":bool"):
+            return node.value.lower() in ("true", "yes", "on")
+        if tag.endswith(":int"):
+            try:
+                return int(node.value.replace("_", ""), 0)
+            except ValueError:
+                return node.value
+        # floats stay text, so that 9.81 becomes exactly 981/100
+        return node.value
+
+    def error(self, path: str, node: yaml.Node, message: str) -> InputError:
+        return InputError(message, file=self.source, key=path or None, line=node.start_mark.line + 1)
+
+
+def read_yaml(path: Path, source: str) -> tuple[Any, dict[str, int], str]:
+    """The document's data, its key-path lines and the sha256 of its bytes."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read the file: {exc.strerror}", file=source) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {exc.start})", file=source) from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        line = exc.problem_mark.line + 1 if exc.problem_mark else None
+        raise InputError(f"YAML syntax error: {exc.problem}", file=source, line=line,
+                         accepted="a YAML mapping") from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"YAML error: {exc}", file=source) from None
+    except RecursionError:
+        raise InputError("YAML nests too deeply", file=source) from None
+    if node is None:
+        raise InputError("the file is empty", file=source, accepted="a YAML mapping")
+    tree = _Tree(source)
+    data = tree.build(node, "")
+    return data, tree.lines, hashlib.sha256(raw).hexdigest()
+
+
+# --- validation -------------------------------------------------------------------------------
+
+class _Reader:
+    """Typed access to the plain data, raising InputError with file, key and line."""
+
+    def __init__(self, source: str, lines: dict[str, int]):
+        self.source = source
+        self.lines = lines
+        self.symbols: dict[str, sp.Symbol] = {}
+
+    def fail(self, key: str, message: str, accepted: str | None = None) -> InputError:
+        line, up = self.lines.get(key), key
+        while line is None and up:  # a key the file does not spell out: the nearest one it does
+            parent = re.sub(r"(\.[^.\[]*|\[\d+\])$", "", up)
+            if parent == up:
+                break
+            up, line = parent, self.lines.get(parent)
+        return InputError(message, file=self.source, key=key or None, line=line, accepted=accepted)
+
+    def mapping(self, value: Any, key: str, allowed: set[str], required: set[str] = frozenset()
+                ) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            raise self.fail(key, f"expected a mapping, got {_kind(value)}",
+                            accepted="keys " + ", ".join(sorted(allowed)))
+        for k in value:
+            if k not in allowed:
+                raise self.fail(_join(key, k), f"unknown key {k!r}",
+                                accepted="keys " + ", ".join(sorted(allowed)))
+        for k in sorted(required):
+            if k not in value:
+                raise self.fail(key, f"missing key {k!r}",
+                                accepted="keys " + ", ".join(sorted(allowed)))
+        return value
+
+    def text(self, value: Any, key: str) -> str:
+        if not isinstance(value, str):
+            raise self.fail(key, f"expected text, got {_kind(value)}")
+        return value
+
+    def expr(self, value: Any, key: str) -> sp.Expr:
+        try:
+            return parse_expression(value, self.symbols)
+        except InputError as exc:
+            raise self.fail(key, exc.message, exc.accepted) from None
+
+    def vector(self, value: Any, key: str, length: int, what: str) -> tuple[sp.Expr, ...]:
+        if not isinstance(value, list):
+            raise self.fail(key, f"expected a list of {length} {what}, got {_kind(value)}")
+        if len(value) != length:
+            raise self.fail(key, f"expected {length} {what}, got {len(value)}",
+                            accepted=f"a list of {length} expressions")
+        return tuple(self.expr(v, f"{key}[{i}]") for i, v in enumerate(value))
+
+    def matrix(self, value: Any, key: str, n: int) -> sp.Matrix:
+        shape = f"an {n}x{n} list of rows, e.g. [[1, 0], [0, 1]] for n = 2"
+        if not isinstance(value, list) or len(value) != n or not all(
+                isinstance(row, list) and len(row) == n for row in value):
+            raise self.fail(key, f"expected an {n}x{n} matrix", accepted=shape)
+        return sp.Matrix([[self.expr(v, f"{key}[{i}][{j}]") for j, v in enumerate(row)]
+                          for i, row in enumerate(value)])
+
+
+def _join(key: str, child: str) -> str:
+    return f"{key}.{child}" if key else child
+
+
+def _kind(value: Any) -> str:
+    return {dict: "a mapping", list: "a list", str: "text", type(None): "nothing",
+            bool: "a boolean", int: "a number"}.get(type(value), type(value).__name__)
+
+
+def _at_values(expr: sp.Expr, values: dict) -> sp.Expr:
+    return sp.simplify(expr.subs(values)) if expr.free_symbols else expr
+
+
+def _is_positive(expr: sp.Expr, values: dict) -> bool | None:
+    at = _at_values(expr, values)
+    if at.free_symbols:
+        return at.is_positive
+    return bool(at > 0)
+
+
+def load(path: str | Path) -> Assignment:
+    """Read and validate an assignment file."""
+    source = str(path)
+    data, lines, digest = read_yaml(Path(path), source)
+    r = _Reader(source, lines)
+    top = r.mapping(data, "", TOP_KEYS, {"parameters", "robot", "state", "task"})
+
+    name = top.get("name", Path(path).stem)
+    if not isinstance(name, str) or not NAME_PATTERN.match(name):
+        raise r.fail("name", f"invalid name {name!r}",
+                     accepted="letters, digits, '_', '-' and '.', starting with a letter or digit")
+    title = r.text(top.get("title", name), "title")
+    description = r.text(top.get("description", ""), "description")
+
+    parameters = _parameters(r, top["parameters"])
+    values = {p.symbol: p.value for p in parameters.values() if p.value is not None}
+
+    robot_data = r.mapping(top["robot"], "robot", {"gravity", "links"}, {"gravity", "links"})
+    links_data = robot_data["links"]
+    if not isinstance(links_data, list) or len(links_data) < 2:
+        raise r.fail("robot.links", "expected a list of at least 2 links",
+                     accepted="a list of {length: ..., mass: ...} mappings, base to tip")
+    links = tuple(_link(r, item, f"robot.links[{i}]", values) for i, item in enumerate(links_data))
+    n = len(links)
+    gravity = r.vector(robot_data["gravity"], "robot.gravity", 2, "components")
+
+    state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
+    q = r.vector(state["q"], "state.q", n, "joint angles (one per link)")
+    qd = r.vector(state["qd"], "state.qd", n, "joint velocities") if "qd" in state else (
+        (sp.Integer(0),) * n)
+    for key, vec in (("state.q", q), ("state.qd", qd)):
+        for i, v in enumerate(vec):
+            if v.free_symbols:
+                raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
+                             accepted="exact numbers such as -pi/4, 0.5 or 1/2")
+    task = r.mapping(top["task"], "task", {"pdd"}, {"pdd"})
+    pdd = r.vector(task["pdd"], "task.pdd", 2, "components (x, y)")
+
+    costs = _costs(r, top.get("costs", list(BUILTIN_COSTS)), n, values)
+    return Assignment(name=name, title=title, description=description, parameters=parameters,
+                      robot=Robot(links=links, gravity=gravity), q=q, qd=qd, pdd=pdd, costs=costs,
+                      source=source, sha256=digest, lines=lines)
+
+
+def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:
+    if not isinstance(data, dict):
+        raise r.fail("parameters", f"expected a mapping of names, got {_kind(data)}",
+                     accepted="e.g. {l: {value: 1.0, unit: m}}")
+    parameters: dict[str, Parameter] = {}
+    for name, spec in data.items():
+        key = f"parameters.{name}"
+        if not SYMBOL_PATTERN.match(name) or name in RESERVED or name in _FUNCTION_NAMES:
+            raise r.fail(key, f"{name!r} cannot be a parameter name",
+                         accepted="a letter then letters, digits or '_', not a function name "
+                                  "or one of " + ", ".join(sorted(RESERVED)))
+        if not isinstance(spec, dict):
+            spec = {"value": spec}
+        spec = r.mapping(spec, key, {"value", "unit", "description"})
+        value = None
+        if spec.get("value") is not None:
+            value = r.expr(spec["value"], f"{key}.value")
+            if value.free_symbols:
+                raise r.fail(f"{key}.value", "a value must be a number",
+                             accepted="a number such as 9.81, 981/100 or pi/6")
+        unit = r.text(spec.get("unit", ""), f"{key}.unit")
+        description = r.text(spec.get("description", ""), f"{key}.description")
+        nonnegative = value is None or bool(value > 0)
+        symbol = sp.Symbol(name, positive=True) if nonnegative else sp.Symbol(name, real=True)
+        parameters[name] = Parameter(symbol, value, unit, description)
+        r.symbols[name] = symbol
+    return parameters
+
+
+_FUNCTION_NAMES = {"sin", "cos", "tan", "sqrt", "asin", "acos", "atan", "exp", "log"}
+
+
+def _link(r: _Reader, data: Any, key: str, values: dict) -> Link:
+    spec = r.mapping(data, key, {"length", "mass", "com", "inertia", "name"}, {"length", "mass"})
+    length = r.expr(spec["length"], f"{key}.length")
+    mass = r.expr(spec["mass"], f"{key}.mass")
+    for field, value in (("length", length), ("mass", mass)):
+        positive = _is_positive(value, values)
+        if not positive:
+            raise r.fail(f"{key}.{field}", f"{field} must be positive, got {value}"
+                         + (" (its sign cannot be decided)" if positive is None else ""),
+                         accepted="a positive number or an expression of positive parameters")
+    com = r.expr(spec["com"], f"{key}.com") if "com" in spec else length / 2
+    inertia = r.expr(spec["inertia"], f"{key}.inertia") if "inertia" in spec else (
+        mass * length**2 / 12)
+    nonneg = _at_values(inertia, values)
+    if (nonneg.is_negative if nonneg.free_symbols else bool(nonneg < 0)):
+        raise r.fail(f"{key}.inertia", f"inertia must not be negative, got {inertia}",
+                     accepted="the link's moment of inertia about its centre of mass, >= 0")
+    return Link(length=length, mass=mass, com=com, inertia=inertia)
+
+
+def _costs(r: _Reader, data: Any, n: int, values: dict) -> tuple[Cost, ...]:
+    accepted = ("a list of " + ", ".join(BUILTIN_COSTS)
+                + ", {id: name, weight: [[...]]} or {id: name, torque_weight: [[...]]}")
+    if not isinstance(data, list) or not data:
+        raise r.fail("costs", "expected a non-empty list of costs", accepted=accepted)
+    costs: list[Cost] = []
+    for i, item in enumerate(data):
+        key = f"costs[{i}]"
+        if isinstance(item, str):
+            item = {"id": item}
+        spec = r.mapping(item, key, {"id", "weight", "torque_weight", "label"}, {"id"})
+        cid = spec["id"]
+        if not isinstance(cid, str) or not NAME_PATTERN.match(cid):
+            raise r.fail(f"{key}.id", f"invalid cost id {cid!r}", accepted=accepted)
+        label = r.text(spec.get("label", ""), f"{key}.label")
+        if "weight" in spec and "torque_weight" in spec:
+            raise r.fail(key, "a cost has either weight or torque_weight, not both",
+                         accepted=accepted)
+        if "weight" in spec or "torque_weight" in spec:
+            field = "weight" if "weight" in spec else "torque_weight"
+            if cid in BUILTIN_COSTS:
+                raise r.fail(f"{key}.id", f"{cid!r} is a built-in cost; give a custom weight "
+                             "another id", accepted=accepted)
+            W = r.matrix(spec[field], f"{key}.{field}", n)
+            _check_positive_definite(r, W, f"{key}.{field}", values)
+            kind = "acceleration" if field == "weight" else "torque"
+            costs.append(Cost(cid, kind, field, W, label))
+        elif cid in BUILTIN_COSTS:
+            costs.append(Cost(cid, "torque" if cid == "torque" else "acceleration", cid, None, label))
+        else:
+            raise r.fail(f"{key}.id", f"unknown cost {cid!r}", accepted=accepted)
+    ids = [c.id for c in costs]
+    for i, cid in enumerate(ids):
+        if cid in ids[:i]:
+            raise r.fail(f"costs[{i}].id", f"duplicate cost id {cid!r}")
+    return tuple(costs)
+
+
+def _check_positive_definite(r: _Reader, W: sp.Matrix, key: str, values: dict) -> None:
+    at = W.subs(values)
+    if at.free_symbols:
+        # decide what can be decided: symmetry exactly; definiteness where sympy can tell
+        definite = at.is_positive_definite
+    else:
+        definite = None
+    if not (W - W.T).is_zero_matrix:
+        raise r.fail(key, "the weight matrix is not symmetric",
+                     accepted="a symmetric positive definite matrix")
+    if definite is None and not at.free_symbols:
+        minors = [at[:k, :k].det() for k in range(1, at.rows + 1)]
+        definite = all(bool(sp.nsimplify(mnr) > 0) for mnr in minors)
+    if not definite:
+        raise r.fail(key, "the weight matrix is not positive definite"
+                     + (" (cannot be decided for symbolic entries)" if definite is None else ""),
+                     accepted="a symmetric positive definite matrix")

@@ -1,0 +1,35 @@
+"""One way to print sympy objects as LaTeX, used by results.json and by the templates alike."""
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+
+_SUBSCRIPTED = re.compile(r"^(q|qd|qdd)(\d+)$")
+
+
+def symbol_names(expr) -> dict[sp.Symbol, str]:
+    names = {}
+    for s in getattr(expr, "free_symbols", ()):
+        match = _SUBSCRIPTED.match(s.name)
+        if match:
+            base, i = match.groups()
+            names[s] = {"q": "q_{%s}", "qd": r"\dot{q}_{%s}", "qdd": r"\ddot{q}_{%s}"}[base] % i
+    return names
+
+
+def latex(expr) -> str:
+    """LaTeX of a sympy expression or matrix: pmatrix, products without dots, q̇ as \\dot{q}."""
+    if isinstance(expr, (int, float)):
+        expr = sp.sympify(expr)
+    return sp.latex(expr, symbol_names=symbol_names(expr), mat_str="pmatrix", mat_delim="",
+                    mul_symbol=None, fold_short_frac=False)
+
+
+def number(value: float | None, digits: int = 4) -> str:
+    """A float for tables: `digits` significant digits, a true minus sign in math."""
+    if value is None:
+        return "—"
+    if value == 0:
+        return "0"
+    return f"{value:.{digits}g}".replace("e+0", "e").replace("e-0", "e-")

@@ -1,0 +1,77 @@
+"""Sums of sines and cosines of partial sums of joint angles, built in their final form.
+
+A planar chain's kinematics and dynamics are linear combinations of cos(q_a + ... + q_b) and
+sin(q_a + ... + q_b). Keeping them as {(function, a, b): coefficient} makes differentiation and
+collection exact bookkeeping, so nothing large is ever simplified afterwards.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Sequence
+
+import sympy as sp
+
+Key = tuple[str, int, int]  # ("cos" | "sin" | "1", a, b): the angle q_a + ... + q_b (0-based, inclusive)
+CONSTANT: Key = ("1", 0, -1)
+
+
+class TrigSum:
+    """Σ coefficient · f(q_a + … + q_b), f ∈ {cos, sin, 1}."""
+
+    __slots__ = ("terms",)
+
+    def __init__(self, terms: dict[Key, sp.Expr] | None = None):
+        self.terms: dict[Key, sp.Expr] = dict(terms or {})
+
+    @staticmethod
+    def cos(a: int, b: int, coefficient: sp.Expr = sp.Integer(1)) -> "TrigSum":
+        return TrigSum({CONSTANT if a > b else ("cos", a, b): coefficient})
+
+    @staticmethod
+    def sin(a: int, b: int, coefficient: sp.Expr = sp.Integer(1)) -> "TrigSum":
+        return TrigSum({} if a > b else {("sin", a, b): coefficient})
+
+    def __add__(self, other: "TrigSum") -> "TrigSum":
+        terms = defaultdict(lambda: sp.Integer(0), self.terms)
+        for key, c in other.terms.items():
+            terms[key] += c
+        return TrigSum(terms)
+
+    def scaled(self, factor: sp.Expr) -> "TrigSum":
+        return TrigSum({key: factor * c for key, c in self.terms.items()})
+
+    def diff(self, i: int) -> "TrigSum":
+        """∂/∂q_i."""
+        out: dict[Key, sp.Expr] = {}
+        for (f, a, b), c in self.terms.items():
+            if f == "1" or not a <= i <= b:
+                continue
+            if f == "cos":
+                out[("sin", a, b)] = out.get(("sin", a, b), 0) - c
+            else:
+                out[("cos", a, b)] = out.get(("cos", a, b), 0) + c
+        return TrigSum(out)
+
+    def expr(self, q: Sequence[sp.Symbol]) -> sp.Expr:
+        """The closed form, coefficients factored, common factors pulled out."""
+        terms = []
+        for key in sorted(self.terms, key=_order):
+            c = sp.factor(self.terms[key])
+            if c == 0:
+                continue
+            f, a, b = key
+            angle = sp.Add(*q[a:b + 1])
+            terms.append(c * {"1": sp.Integer(1), "cos": sp.cos(angle), "sin": sp.sin(angle)}[f])
+        return sp.factor_terms(sp.Add(*terms))
+
+
+def _order(key: Key) -> tuple:
+    f, a, b = key
+    return ({"1": 0, "cos": 1, "sin": 2}[f], b - a, a)
+
+
+def total(items: Sequence[TrigSum]) -> TrigSum:
+    out = TrigSum()
+    for item in items:
+        out = out + item
+    return out
