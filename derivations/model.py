@@ -87,8 +87,8 @@ def at_state(model: Model, q, qd) -> State:
 
 
 def _tidy(e: sp.Expr) -> sp.Expr:
-    """Exact numbers at a state: radicals denested and collected, parameters factored."""
+    """Exact numbers at a state: a sum of radicals, parameters collected and factored."""
     e = sp.expand(e)
     if e.free_symbols:
         return sp.factor_terms(sp.collect(e, sorted(e.free_symbols, key=str)))
-    return sp.radsimp(sp.nsimplify(e)) if not e.is_Rational else e
+    return e

@@ -66,54 +66,97 @@ def check_regular(state: State, assignment: Assignment) -> None:
 
 
 def solve(cost: Cost, state: State, b: sp.Matrix) -> Solution:
-    n = state.M.rows
-    W = weight(cost, state)
-    if cost.kind == "torque":
-        P, r = state.M, state.h
-    else:
-        P, r = sp.eye(n), sp.zeros(n, 1)
-    H = (P.T * W * P).applyfunc(sp.expand)
-    f = (P.T * W * r).applyfunc(sp.expand)
-    m = state.J.rows
-    K = sp.BlockMatrix([[H, -state.J.T], [state.J, sp.zeros(m, m)]]).as_explicit()
-    rhs = sp.Matrix.vstack(-f, b)
-    z = exact_solve(K, rhs)
-    qdd, lam = z[:n, :], z[n:, :]
-    tau = (state.M * qdd + state.h).applyfunc(tidy)
-    x = P * qdd + r
-    value = tidy((x.T * W * x)[0, 0] / 2)
-    return Solution(cost=cost, W=W, H=H, f=f, qdd=qdd, tau=tau, lam=lam, value=value)
+    return solve_many([cost], state, b)[0]
+
+
+def solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
+    """Solve every cost at one state; all arithmetic is exact, in one field for all costs."""
+    n, m = state.M.rows, state.J.rows
+    weights = [weight(c, state) for c in costs]
+    M, J, h, rhs_b, *Ws = _domain_matrix(state.M, state.J, state.h, b, *weights)
+    K = M.domain
+    identity, zero_n = DomainMatrix.eye(n, K), DomainMatrix.zeros((n, 1), K)
+    out = []
+    for cost, W_sym, W in zip(costs, weights, Ws):
+        P, r = (M, h) if cost.kind == "torque" else (identity, zero_n)
+        H = P.transpose() * W * P
+        f = P.transpose() * W * r
+        KKT = DomainMatrix.vstack(DomainMatrix.hstack(H, -J.transpose()),
+                                  DomainMatrix.hstack(J, DomainMatrix.zeros((m, m), K)))
+        z = KKT.lu_solve(DomainMatrix.vstack(-f, rhs_b))
+        qdd = z.extract(range(n), [0])
+        lam = z.extract(range(n, n + m), [0])
+        tau = M * qdd + h
+        x = P * qdd + r
+        value = (x.transpose() * W * x).to_Matrix()[0, 0] / 2
+        out.append(Solution(cost=cost, W=W_sym, H=_sympy(H), f=_sympy(f), qdd=_sympy(qdd),
+                            tau=_sympy(tau), lam=_sympy(lam), value=tidy(value)))
+    return out
+
+
+def _sympy(D: DomainMatrix) -> sp.Matrix:
+    return D.to_Matrix().applyfunc(tidy)
 
 
 def exact_solve(K: sp.Matrix, rhs: sp.Matrix) -> sp.Matrix:
-    """Solve K z = rhs exactly with fraction-free arithmetic over the entries' own field."""
+    """Solve K z = rhs exactly over the entries' own field."""
     dK, dr = _domain_matrix(K, rhs)
-    z = dK.to_field().lu_solve(dr.to_field()).to_Matrix()
-    return z.applyfunc(tidy)
+    return _sympy(dK.lu_solve(dr))
 
 
 def _domain_matrix(*matrices: sp.Matrix):
     """DomainMatrix forms of `matrices` over one field: Q(algebraic numbers)(parameters)."""
-    entries = [e for M in matrices for e in M]
-    algebraic = set()
-    generators = set()
+    entries = [sp.expand(e) for M in matrices for e in M]
+    radicals, generators = set(), set()
     for e in entries:
         for atom in sp.preorder_traversal(e):
-            if atom.is_Pow and atom.base.is_Rational and atom.exp.is_Rational and not atom.exp.is_Integer:
-                algebraic.add(sp.Pow(atom.base, sp.Rational(1, atom.exp.q)))
+            if _is_radical(atom):
+                radicals.add(sp.Pow(atom.base, sp.Rational(1, atom.exp.q)))
             elif atom.is_Symbol:
                 generators.add(atom)
             elif isinstance(atom, sp.Function) and not atom.free_symbols:
                 generators.add(atom)  # transcendental numbers such as cos(4/5)
-    domain = sp.QQ.algebraic_field(*sorted(algebraic, key=sp.default_sort_key)) if algebraic else sp.QQ
+    radicals = sorted(radicals, key=sp.default_sort_key)
+    domain = sp.QQ.algebraic_field(*radicals) if radicals else sp.QQ
     if generators:
         domain = domain.frac_field(*sorted(generators, key=sp.default_sort_key))
+    roots = {r: domain.from_sympy(r) for r in radicals}
+    base = sp.QQ.frac_field(*sorted(generators, key=sp.default_sort_key)) if generators else sp.QQ
     try:
-        out = [DomainMatrix([[domain.from_sympy(e) for e in M.row(i)] for i in range(M.rows)],
-                            M.shape, domain) for M in matrices]
-    except (sp.CoercionFailed, ValueError, NotImplementedError):
-        out = [DomainMatrix.from_Matrix(M).convert_to(sp.EX) for M in matrices]
+        values = [_element(e, domain, base, roots) for e in entries]
+    except (sp.CoercionFailed, ValueError, NotImplementedError, ZeroDivisionError):
+        domain = sp.EX
+        values = [domain.from_sympy(e) for e in entries]
+    out, at = [], 0
+    for M in matrices:
+        rows = [values[at + i * M.cols: at + (i + 1) * M.cols] for i in range(M.rows)]
+        out.append(DomainMatrix(rows, M.shape, domain))
+        at += M.rows * M.cols
     return out if len(out) > 1 else out[0]
+
+
+def _is_radical(a: sp.Expr) -> bool:
+    return a.is_Pow and a.base.is_Rational and a.exp.is_Rational and not a.exp.is_Integer
+
+
+def _element(e: sp.Expr, domain, base, roots: dict):
+    """`e` as an element of `domain`, mapping each radical to its precomputed root.
+
+    Converting term by term avoids sympy's general conversion into a number field, which
+    computes a minimal polynomial for every entry.
+    """
+    total = domain.zero
+    for term in sp.Add.make_args(e):
+        rest, element = [], domain.one
+        for factor in sp.Mul.make_args(term):
+            if _is_radical(factor):
+                root = roots[sp.Pow(factor.base, sp.Rational(1, factor.exp.q))]
+                power = root ** abs(factor.exp.p)
+                element = element * power if factor.exp.p > 0 else element / power
+            else:
+                rest.append(factor)
+        total += domain.convert_from(base.from_sympy(sp.Mul(*rest)), base) * element
+    return total
 
 
 def tidy(e: sp.Expr) -> sp.Expr:
@@ -137,7 +180,7 @@ def _radicals(e: sp.Expr) -> list[sp.Expr]:
 def solve_all(assignment: Assignment, state: State) -> dict[str, Solution]:
     check_regular(state, assignment)
     b = task_rhs(state, assignment.pdd)
-    return {cost.id: solve(cost, state, b) for cost in assignment.costs}
+    return {s.cost.id: s for s in solve_many(assignment.costs, state, b)}
 
 
 def too_large(e: sp.Expr) -> bool:

@@ -56,7 +56,7 @@ class TrigSum:
         """The closed form, coefficients factored, common factors pulled out."""
         terms = []
         for key in sorted(self.terms, key=_order):
-            c = sp.factor(self.terms[key])
+            c = sp.factor_terms(self.terms[key])
             if c == 0:
                 continue
             f, a, b = key
