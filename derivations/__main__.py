@@ -24,6 +24,11 @@ def _results(args) -> int:
     return 0
 
 
+def _check(args) -> int:
+    from .claims import command
+    return command(args)
+
+
 def _name(args) -> int:
     from .assignment import load
     print(load(args.assignment).name)
@@ -37,6 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("assignment", help="the assignment file (YAML)")
     p.add_argument("--out", required=True, help="folder for results.json")
     p.set_defaults(run=_results)
+    p = sub.add_parser("check", help="judge a submission's claims against the computation")
+    p.add_argument("claims", help="the claims file (YAML)")
+    p.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
+    p.set_defaults(run=_check)
     p = sub.add_parser("name", help="print the assignment's name (its output folder)")
     p.add_argument("assignment")
     p.set_defaults(run=_name)
