@@ -9,9 +9,16 @@ ENGINE ?= typst
 # The output folder is the file's `name:` (a top-level plain scalar), else its stem; read without Python.
 NAME := $(or $(shell sed -n 's/^name:[[:space:]]*["'\'']\{0,1\}\([A-Za-z0-9][A-Za-z0-9_.-]*\).*/\1/p' $(ASSIGNMENT) 2>/dev/null | head -n 1),$(basename $(notdir $(ASSIGNMENT))))
 OUT := report/$(NAME)
-SOURCES := $(wildcard derivations/*.py derivations/*/*.py)
+SOURCES := $(wildcard derivations/*.py derivations/*/*.py derivations/publish_assets/*)
+TEMPLATES := $(shell find templates -type f -name '*.j2' 2>/dev/null)
+STEM := $(if $(filter en,$(EDITION)),$(NAME),$(NAME).$(EDITION))
+# A submission's claims beside the assignment, judged into results.json when present.
+CLAIMS ?=
+RANDOM_CASES ?= 200
+# Dates in outputs come from the last commit, so that rebuilds are byte-identical.
+export SOURCE_DATE_EPOCH ?= $(shell git log -1 --format=%ct 2>/dev/null || echo 0)
 
-.PHONY: report results test bench clean setup
+.PHONY: report results pdf html test bench clean setup
 .DEFAULT_GOAL := report
 
 setup: $(STAMP)
@@ -29,10 +36,16 @@ $(STAMP): pyproject.toml requirements.lock
 
 results: $(OUT)/results.json
 
-$(OUT)/results.json: $(ASSIGNMENT) $(SOURCES) $(STAMP)
-	$(PY) -m derivations results $(ASSIGNMENT) --out $(OUT)
+$(OUT)/results.json: $(ASSIGNMENT) $(CLAIMS) $(SOURCES) $(STAMP)
+	$(PY) -m derivations results $(ASSIGNMENT) --out $(OUT) --random-cases $(RANDOM_CASES) $(if $(CLAIMS),--claims $(CLAIMS))
 
-report: results
+report: $(OUT)/$(STEM).pdf
+
+$(OUT)/$(STEM).pdf: $(OUT)/results.json $(TEMPLATES) $(SOURCES)
+	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE)
+
+pdf html: $(OUT)/results.json
+	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE) --formats $@
 
 test: $(STAMP)
 	$(PY) -m pytest

@@ -6,6 +6,7 @@ import sys
 import time
 from pathlib import Path
 
+from .checks import CheckFailed
 from .errors import InputError
 
 
@@ -18,9 +19,42 @@ def _results(args) -> int:
 
     start = time.perf_counter()
     d = derivation(load(args.assignment))
+    print(f"derive  {time.perf_counter() - start:6.2f} s", flush=True)
+    checks = None
+    if args.random_cases >= 0:
+        from .checks import require_passed, run_checks
+        start = time.perf_counter()
+        a = d.assignment
+        values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+        checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
+                                           model=d.model, random_cases=args.random_cases))
+        print(f"checks  {time.perf_counter() - start:6.2f} s  {len(checks)} checks passed",
+              flush=True)
+    claims = None
+    if args.claims:
+        from .claims import judge_json
+        start = time.perf_counter()
+        claims = judge_json(args.claims, d)
+        print(f"claims  {time.perf_counter() - start:6.2f} s  {len(claims)} claims judged",
+              flush=True)
     out = Path(args.out)
-    write_atomic(out / "results.json", dumps(to_json(d, code_version=code_version())))
-    print(f"derive   {time.perf_counter() - start:5.2f} s  {out / 'results.json'}")
+    write_atomic(out / "results.json",
+                 dumps(to_json(d, code_version=code_version(), checks=checks, claims=claims)))
+    print(f"results          {out / 'results.json'}")
+    return 0
+
+
+def _report(args) -> int:
+    from .publish import PublishError
+    from .report import build
+    try:
+        outputs = build(Path(args.results), Path(args.out), edition=args.edition,
+                        engine=args.engine, formats=tuple(args.formats.split(",")))
+    except PublishError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for path in outputs.values():
+        print(f"wrote            {path}")
     return 0
 
 
@@ -41,7 +75,17 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("results", help="derive everything and write results.json")
     p.add_argument("assignment", help="the assignment file (YAML)")
     p.add_argument("--out", required=True, help="folder for results.json")
+    p.add_argument("--random-cases", type=int, default=200, metavar="N",
+                   help="random arms for the numeric checks (default 200; -1 skips the checks)")
+    p.add_argument("--claims", help="a claims file to judge against the computation")
     p.set_defaults(run=_results)
+    p = sub.add_parser("report", help="render results.json to Markdown, PDF, HTML and LaTeX")
+    p.add_argument("results", help="a results.json written by the results command")
+    p.add_argument("--out", required=True, help="the report folder")
+    p.add_argument("--edition", default="en", choices=("en", "zh"))
+    p.add_argument("--engine", default="typst", choices=("typst", "xelatex"))
+    p.add_argument("--formats", default="pdf,html,tex", help="comma-separated: pdf,html,tex")
+    p.set_defaults(run=_report)
     p = sub.add_parser("check", help="judge a submission's claims against the computation")
     p.add_argument("claims", help="the claims file (YAML)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
@@ -54,6 +98,9 @@ def main(argv: list[str] | None = None) -> int:
         return args.run(args)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except CheckFailed as exc:
+        print(f"error: a check failed, nothing was written: {exc}", file=sys.stderr)
         return exc.exit_code
 
 

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import json
+import os
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,7 +51,32 @@ def matrix(m: sp.Matrix, values: dict) -> dict[str, Any]:
             "entries": [[entry(m[i, j], values) for j in range(m.cols)] for i in range(m.rows)]}
 
 
-def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None) -> dict[str, Any]:
+def geometry(d: Derivation) -> dict[str, Any] | None:
+    """Joint and centre-of-mass positions at the parameter values (for the arm figure)."""
+    values = d.values
+    theta, joints, coms = 0.0, [[0.0, 0.0]], []
+    for link, q in zip(d.assignment.robot.links, d.assignment.q):
+        nums = [value(e, values) for e in (link.length, link.com, q)]
+        if any(x is None for x in nums):
+            return None
+        length, com, angle = nums
+        theta += angle
+        x, y = joints[-1]
+        c, s = math.cos(theta), math.sin(theta)
+        coms.append([x + com * c, y + com * s])
+        joints.append([x + length * c, y + length * s])
+    return {"joints": joints, "coms": coms}
+
+
+def norms(s: Solution, values: dict) -> dict[str, float | None]:
+    qdd = [value(e, values) for e in s.qdd]
+    tau = [value(e, values) for e in s.tau]
+    two = lambda v: None if None in v else math.sqrt(sum(x * x for x in v))  # noqa: E731
+    return {"qdd": two(qdd), "tau": two(tau)}
+
+
+def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None,
+            claims: list | None = None) -> dict[str, Any]:
     a, values = d.assignment, d.values
     no_values: dict = {}
     general = {k: matrix(getattr(d.model, k), no_values)
@@ -63,15 +90,26 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
             "W": matrix(s.W, values),
             "qdd": vector(s.qdd, values), "tau": vector(s.tau, values),
             "lambda": vector(s.lam, values), "cost": entry(s.value, values),
+            "norms": norms(s, values),
         }
     out = {
         "name": a.name,
         "title": a.title,
-        "source": {"path": a.source, "sha256": a.sha256},
+        "source": {"path": _portable(a.source), "sha256": a.sha256},
         "code_version": code_version,
+        "description": a.description,
         "parameters": {name: value(p.value, {}) if p.value is not None else None
                        for name, p in a.parameters.items()},
-        "units": {name: p.unit for name, p in a.parameters.items()},
+        "parameter_info": {name: {"latex": latex(p.symbol), "exact": entry(p.value, {})
+                                  if p.value is not None else None,
+                                  "unit": p.unit, "description": p.description}
+                           for name, p in a.parameters.items()},
+        "robot": {"dof": a.robot.dof,
+                  "gravity": vector(sp.Matrix(a.robot.gravity), values),
+                  "links": [{k: entry(getattr(link, k), values)
+                             for k in ("length", "mass", "com", "inertia")}
+                            for link in a.robot.links]},
+        "geometry": geometry(d),
         "state": {"q": vector(sp.Matrix(a.q), {}), "qd": vector(sp.Matrix(a.qd), {}),
                   "pdd": vector(sp.Matrix(a.pdd), values)},
         "model": {"general": general, "at_state": at_state},
@@ -79,7 +117,16 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
     }
     if checks is not None:
         out["checks"] = checks
+    if claims is not None:
+        out["claims"] = claims
     return out
+
+
+def _portable(path: str) -> str:
+    """The path relative to the working folder, or its name: outputs hold no absolute paths."""
+    p = os.path.abspath(path)
+    here = os.getcwd()
+    return os.path.relpath(p, here) if p.startswith(here + os.sep) else os.path.basename(p)
 
 
 def dumps(data: dict[str, Any]) -> str:

@@ -62,7 +62,7 @@ class TrigSum:
             f, a, b = key
             angle = sp.Add(*q[a:b + 1])
             terms.append(c * {"1": sp.Integer(1), "cos": sp.cos(angle), "sin": sp.sin(angle)}[f])
-        return sp.factor_terms(sp.Add(*terms))
+        return sp.factor_terms(sp.Add(*terms), clear=True)
 
 
 def _order(key: Key) -> tuple:

@@ -15,3 +15,17 @@ def write_yaml(tmp_path):
         path.write_text(textwrap.dedent(text))
         return path
     return write
+
+
+@pytest.fixture(scope="session")
+def homework_report(tmp_path_factory):
+    """The homework built end to end (results with a small random sample, then the report)."""
+    import subprocess
+    import sys
+    out = tmp_path_factory.mktemp("report") / "homework"
+    for args in (["results", str(HOMEWORK), "--out", str(out), "--random-cases", "20"],
+                 ["report", str(out / "results.json"), "--out", str(out)]):
+        done = subprocess.run([sys.executable, "-m", "derivations", *args], cwd=ROOT,
+                              capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+    return out

@@ -25,13 +25,16 @@ except ImportError:  # chromium is here, so a missing driver is a setup error, n
                       "pip install playwright==1.65.2 (no browser download needed)")
 
 
-@pytest.fixture(scope="module")
-def page_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("html")
-    meta = dict(title="Two-link arm", assignment="hw3", code_version="0.1.0",
-                build_date="2026-12-13",
-                source_sha256=hashlib.sha256(SAMPLE.read_bytes()).hexdigest())
-    html = publish.build(SAMPLE, out, "report", metadata=meta, formats=("html",))["html"]
+@pytest.fixture(scope="module", params=["sample", "homework"])
+def page_report(request, tmp_path_factory):
+    if request.param == "homework":  # the real report, as `make report` writes it
+        html = request.getfixturevalue("homework_report") / "homework.html"
+    else:
+        out = tmp_path_factory.mktemp("html")
+        meta = dict(title="Two-link arm", assignment="hw3", code_version="0.1.0",
+                    build_date="2026-12-13",
+                    source_sha256=hashlib.sha256(SAMPLE.read_bytes()).hexdigest())
+        html = publish.build(SAMPLE, out, "report", metadata=meta, formats=("html",))["html"]
     url = html.resolve().as_uri()
     outside = []
     with tempfile.TemporaryDirectory(prefix="chromium-profile-") as profile, \
@@ -93,14 +96,16 @@ def test_display_equations_are_numbered(page_report):
     page, _ = page_report
     numbers = page.evaluate("""() => [...document.querySelectorAll('span.display-equation')]
         .map(s => getComputedStyle(s, '::after').content)""")
-    assert numbers == ['counter(equation)'] * 3 or len(numbers) == 3
-    assert all(n not in ("none", "normal", "") for n in numbers)
+    displays = page.evaluate("() => document.querySelectorAll('math[display=block]').length")
+    assert len(numbers) == displays >= 3
+    assert all("counter(equation)" in n for n in numbers)
 
 
 def test_aligned_rows_line_up_and_use_display_fractions(page_report):
     page, _ = page_report
     info = page.evaluate("""() => {
-        const t = [...document.querySelectorAll('math[display=block] > semantics > mtable')][0];
+        const t = [...document.querySelectorAll('math[display=block] > semantics > mtable')]
+            .find(t => t.querySelector('mfrac'));
         const rows = [...t.querySelectorAll(':scope > mtr')];
         const lhs = rows.map(r => {
             const cell = r.children[0];

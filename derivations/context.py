@@ -1,0 +1,154 @@
+"""The rendering context: what the templates may show, built from results.json alone.
+
+Templates receive LaTeX strings and formatted numbers, never a computation of their own; the
+context is plain data so that a template edit re-renders without re-deriving anything.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from .formulas import FORMULAS
+from .notation import number
+
+COST_SYMBOLS = {"joint": "A", "absolute": "B", "inertia": "C", "torque": "D"}
+# What each rule minimises, as the report writes it (x = q̈ or τ).
+DEFINITIONS = {
+    "joint": r"\tfrac{1}{2}\,\ddot{q}^{\top} \ddot{q}",
+    "absolute": r"\tfrac{1}{2}\,\ddot{\theta}^{\top} \ddot{\theta}"
+                r" = \tfrac{1}{2}\,\ddot{q}^{\top} A^{\top} A\, \ddot{q}",
+    "inertia": r"\tfrac{1}{2}\,\ddot{q}^{\top} M(q)\, \ddot{q}",
+    "torque": r"\tfrac{1}{2}\,\tau^{\top} \tau",
+    "weight": r"\tfrac{1}{2}\,\ddot{q}^{\top} W \ddot{q}",
+    "torque_weight": r"\tfrac{1}{2}\,\tau^{\top} W_{\tau}\, \tau",
+}
+ACCELERATION_UNIT = r"\mathrm{rad/s^2}"
+TORQUE_UNIT = r"\mathrm{N\,m}"
+
+
+def column(entries: list[dict]) -> str:
+    """A column vector of exact entries; decimals where an entry is past the size budget."""
+    return r"\begin{pmatrix} " + r" \\ ".join(_shown(e) for e in entries) + r" \end{pmatrix}"
+
+
+def numeric_column(entries: list[dict], digits: int = 4) -> str | None:
+    if any(e["value"] is None for e in entries):
+        return None
+    return r"\begin{pmatrix} " + r" \\ ".join(number(e["value"], digits) for e in entries) + \
+        r" \end{pmatrix}"
+
+
+def _shown(e: dict) -> str:
+    if e.get("exact_displayed", True) or e["value"] is None:
+        return e["latex"]
+    return number(e["value"], 6)
+
+
+def _cost(cid: str, s: dict, index: int) -> dict[str, Any]:
+    n = len(s["qdd"])
+    return {
+        "id": cid, "rule": s["rule"], "kind": s["kind"], "label": s["label"],
+        "letter": COST_SYMBOLS.get(cid, str(index + 1)),
+        "definition": DEFINITIONS[s["rule"]],
+        "W": s["W"]["latex"], "W_is_identity": _is_identity(s["W"]),
+        "qdd": column(s["qdd"]), "qdd_numeric": numeric_column(s["qdd"]),
+        "tau": column(s["tau"]), "tau_numeric": numeric_column(s["tau"]),
+        "lam": column(s["lambda"]), "lam_numeric": numeric_column(s["lambda"]),
+        "value": _shown(s["cost"]), "value_numeric": number(s["cost"]["value"]),
+        "decimals_only": not all(e.get("exact_displayed", True)
+                                 for e in s["qdd"] + s["tau"] + s["lambda"]),
+        "qdd_entries": [_cell(e) for e in s["qdd"]],
+        "tau_entries": [_cell(e) for e in s["tau"]],
+        "norm_qdd": number(s["norms"]["qdd"]), "norm_tau": number(s["norms"]["tau"]),
+        "norm_qdd_value": s["norms"]["qdd"], "norm_tau_value": s["norms"]["tau"],
+        "n": n,
+    }
+
+
+def _cell(e: dict) -> dict[str, Any]:
+    return {"latex": _shown(e), "value": number(e["value"]), "float": e["value"]}
+
+
+def _is_identity(W: dict) -> bool:
+    rows = W["entries"]
+    return all(e["srepr"] == ("Integer(1)" if i == j else "Integer(0)")
+               for i, row in enumerate(rows) for j, e in enumerate(row))
+
+
+def _check(c: dict) -> dict[str, Any]:
+    return {**c, "abs": f"{c['max_abs_error']:.1e}", "rel": f"{c['max_rel_error']:.1e}",
+            "tol": f"{c['tolerance']:.0e}", "h": "—" if c["step"] is None else f"{c['step']:.1e}",
+            "verdict": "pass" if c["passed"] else "FAIL"}
+
+
+def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[str, str]
+          ) -> dict[str, Any]:
+    """The context for one report. `figures` maps a figure's name to its relative path."""
+    sols = results["solutions"]
+    costs = [_cost(cid, s, i) for i, (cid, s) in enumerate(sols.items())]
+    general, at = results["model"]["general"], results["model"]["at_state"]
+    n = results["robot"]["dof"]
+    smallest = {key: min((c for c in costs if c[f"norm_{key}_value"] is not None),
+                         key=lambda c: c[f"norm_{key}_value"], default=None)
+                for key in ("qdd", "tau")}
+    checks = [_check(c) for c in results.get("checks", [])]
+    return {
+        "name": results["name"], "title": results["title"],
+        "description": results.get("description", ""),
+        "n": n, "joints": list(range(1, n + 1)),
+        "parameters": [{"name": k, **v, "value": number(results["parameters"][k])
+                        if results["parameters"][k] is not None else None,
+                        "exact": v["exact"]["latex"] if v["exact"] else None}
+                       for k, v in results["parameter_info"].items()],
+        "symbolic_parameters": [k for k, v in results["parameters"].items() if v is None],
+        "links": results["robot"]["links"],
+        "gravity": column(results["robot"]["gravity"]),
+        "q": column(results["state"]["q"]), "qd": column(results["state"]["qd"]),
+        "pdd": column(results["state"]["pdd"]),
+        "at_rest": all(e["srepr"] == "Integer(0)" for e in results["state"]["qd"]),
+        "general": {k: v["latex"] for k, v in general.items()},
+        "general_entries": {k: _entries(v) for k, v in general.items()},
+        "absolute_map": _absolute_map(n),
+        "at": {k: v["latex"] for k, v in at.items()},
+        "at_numeric": {k: _numeric_matrix(v) for k, v in at.items()},
+        "costs": costs, "cost": {c["id"]: c for c in costs},
+        "smallest": smallest,
+        "acceleration_unit": ACCELERATION_UNIT, "torque_unit": TORQUE_UNIT,
+        "formulas": {f.id.split(".", 1)[1]: f.latex for f in FORMULAS},
+        "checks": checks,
+        "checks_assignment": [c for c in checks if c["scope"] == "assignment"],
+        "checks_random": [c for c in checks if c["scope"] == "random"],
+        "checks_passed": all(c["passed"] for c in checks),
+        "random_cases": max((c["cases"] for c in checks if c["scope"] == "random"), default=0),
+        "claims": results.get("claims"),
+        "figures": figures,
+        "provenance": provenance,
+    }
+
+
+def _entries(m: dict) -> list[dict[str, Any]]:
+    """Entries (i, j from 1) of a matrix; a symmetric matrix lists its upper triangle only."""
+    rows = m["entries"]
+    symmetric = len(rows) == len(rows[0]) and all(
+        rows[i][j]["srepr"] == rows[j][i]["srepr"] for i in range(len(rows)) for j in range(i))
+    out = []
+    for i, row in enumerate(rows):
+        for j, e in enumerate(row):
+            if symmetric and j < i:
+                continue
+            index = f"{i + 1}" if len(row) == 1 else f"{i + 1}{j + 1}"
+            out.append({"i": i + 1, "j": j + 1, "index": index, "latex": e["latex"],
+                        "zero": e["srepr"] == "Integer(0)"})
+    return out
+
+
+def _absolute_map(n: int) -> str:
+    rows = [" & ".join("1" if j <= i else "0" for j in range(n)) for i in range(n)]
+    return r"\begin{pmatrix} " + r" \\ ".join(rows) + r" \end{pmatrix}"
+
+
+def _numeric_matrix(m: dict) -> str | None:
+    rows = m["entries"]
+    if any(e["value"] is None for row in rows for e in row):
+        return None
+    return r"\begin{pmatrix} " + r" \\ ".join(" & ".join(number(e["value"]) for e in row)
+                                              for row in rows) + r" \end{pmatrix}"

@@ -1,0 +1,103 @@
+"""The homework end to end: the tables in the PDF carry the computed values; failures lose nothing."""
+import json
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from pypdf import PdfReader
+
+from derivations import report
+from derivations.errors import InputError
+from derivations.notation import number
+from tests.conftest import ROOT
+
+
+def pdf_text(path: Path) -> str:
+    text = "\n".join(page.extract_text() for page in PdfReader(path).pages)
+    return text.replace("\u2212", "-")
+
+
+def test_every_output_exists(homework_report):
+    for name in ("homework.md", "homework.pdf", "homework.html", "homework.tex", "results.json"):
+        assert (homework_report / name).stat().st_size > 1000, name
+
+
+def test_pdf_tables_show_the_computed_values(homework_report):
+    results = json.loads((homework_report / "results.json").read_text())
+    text = pdf_text(homework_report / "homework.pdf")
+    assert "Joint accelerations" in text and "Joint torques" in text
+    for cid, s in results["solutions"].items():
+        for key in ("qdd", "tau"):
+            for entry in s[key]:
+                assert number(entry["value"]) in text, (cid, key, entry["value"])
+
+
+def test_markdown_numbers_come_from_the_results(homework_report):
+    """Change a value in results.json and the rendered table changes with it."""
+    results = json.loads((homework_report / "results.json").read_text())
+    results["solutions"]["joint"]["tau"][0]["value"] = 123.456
+    from derivations import context
+    from derivations.render import render
+    ctx = context.build(results, provenance={k: "x" for k in (
+        "assignment", "assignment_sha256", "code_version", "build_date", "sympy", "pandoc",
+        "typst")}, figures={"arm": "a.svg", "qdd": "b.svg", "tau": "c.svg"})
+    assert "123.5" in render(ctx, name="homework")
+
+
+def test_figures_are_vector_files(homework_report):
+    for name in ("arm", "qdd", "tau"):
+        svg = homework_report / "figures" / f"{name}.svg"
+        assert svg.stat().st_size > 5000
+        assert ET.parse(svg).getroot().tag.endswith("svg")
+        assert (homework_report / "figures" / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+
+
+def test_equations_carry_ids(homework_report):
+    md = (homework_report / "homework.md").read_text()
+    assert md.count("$$]{#eq:") == md.count("[$$") > 20
+    for cid in ("joint", "absolute", "inertia", "torque"):
+        assert f"{{#eq:solutions.{cid}.qdd}}" in md
+
+
+def test_tex_compiles_with_xelatex(homework_report, tmp_path):
+    if shutil.which("xelatex") is None:
+        pytest.skip("xelatex not installed (apt-get install texlive-xetex texlive-latex-recommended "
+                    "texlive-fonts-recommended lmodern)")
+    shutil.copytree(homework_report / "figures", tmp_path / "figures")
+    shutil.copy(homework_report / "homework.tex", tmp_path)
+    done = subprocess.run(["xelatex", "-interaction=nonstopmode", "-halt-on-error", "homework.tex"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-3000:]
+    assert (tmp_path / "homework.pdf").stat().st_size > 10000
+
+
+def _copy_templates(tmp_path: Path) -> Path:
+    root = tmp_path / "templates"
+    shutil.copytree(ROOT / "templates", root)
+    return root
+
+
+def test_template_error_names_file_and_line(homework_report, tmp_path):
+    root = _copy_templates(tmp_path)
+    (root / "en" / "summary.md.j2").write_text("# Summary\n\nline two\n<< no_such_name >>\n")
+    with pytest.raises(InputError) as info:
+        report.build(homework_report / "results.json", tmp_path / "out", templates=root,
+                     log=lambda *_: None)
+    message = str(info.value)
+    assert "en/summary.md.j2:4" in message and "no_such_name" in message
+    assert "accepted: the context's names" in message
+
+
+def test_failed_build_keeps_the_previous_report(homework_report, tmp_path):
+    out = tmp_path / "homework"
+    shutil.copytree(homework_report, out)
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    root = _copy_templates(tmp_path)
+    (root / "en" / "costs.md.j2").write_text("<% for %>\n")
+    with pytest.raises(InputError, match="costs.md.j2:1"):
+        report.build(out / "results.json", out, templates=root, log=lambda *_: None)
+    after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    assert after == before
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
