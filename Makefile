@@ -13,7 +13,7 @@ SOURCES := $(wildcard derivations/*.py derivations/*/*.py derivations/publish_as
 TEMPLATES := $(shell find templates -type f -name '*.j2' 2>/dev/null)
 STEM := $(if $(filter en,$(EDITION)),$(NAME),$(NAME).$(EDITION))
 # A submission's claims beside the assignment, judged into results.json when present.
-CLAIMS ?=
+CLAIMS ?= $(wildcard $(dir $(ASSIGNMENT))$(NAME)_claims.yaml)
 RANDOM_CASES ?= 200
 # Dates in outputs come from the last commit, so that rebuilds are byte-identical.
 export SOURCE_DATE_EPOCH ?= $(shell git log -1 --format=%ct 2>/dev/null || echo 0)

@@ -6,8 +6,7 @@ import sys
 import time
 from pathlib import Path
 
-from .checks import CheckFailed
-from .errors import InputError
+from .errors import BuildFailed, InputError
 
 
 def _results(args) -> int:
@@ -99,8 +98,8 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
-    except CheckFailed as exc:
-        print(f"error: a check failed, nothing was written: {exc}", file=sys.stderr)
+    except BuildFailed as exc:
+        print(f"error: {exc}; nothing was written", file=sys.stderr)
         return exc.exit_code
 
 

@@ -31,3 +31,9 @@ class InputError(Exception):
         if self.accepted:
             text += f" (accepted: {self.accepted})"
         return text
+
+
+class BuildFailed(Exception):
+    """The input was fine but the build must stop (a failed check): exit code 1, nothing written."""
+
+    exit_code = 1

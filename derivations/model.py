@@ -44,12 +44,14 @@ def absolute_map(n: int) -> sp.Matrix:
     return sp.Matrix(n, n, lambda i, j: 1 if j <= i else 0)
 
 
-def derive(robot: Robot) -> Model:
+def derive(robot: Robot, *, closed_forms: bool = True) -> Model:
+    """The model of `robot`; `closed_forms=False` skips the factoring that only printing needs."""
     n = robot.dof
     q, qd = joint_symbols(n)
     lengths = [link.length for link in robot.links]
-    column = lambda items: sp.Matrix([item.expr(q) for item in items])  # noqa: E731
-    grid = lambda rows: sp.Matrix([[item.expr(q) for item in row] for row in rows])  # noqa: E731
+    column = lambda items: sp.Matrix([item.expr(q, tidy=closed_forms) for item in items])  # noqa: E731
+    grid = lambda rows: sp.Matrix([[item.expr(q, tidy=closed_forms) for item in row]  # noqa: E731
+                                   for row in rows])
     M_terms = dynamics.inertia_matrix(robot.links)
     return Model(
         q=q, qd=qd,

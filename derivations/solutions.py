@@ -14,7 +14,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from functools import reduce
+from math import gcd
+
 import sympy as sp
+from sympy.core.mul import _keep_coeff
 from sympy.polys.matrices import DomainMatrix
 
 from .assignment import Assignment, Cost
@@ -22,6 +26,7 @@ from .errors import InputError
 from .model import State, absolute_map
 
 SIZE_BUDGET = 400  # operations; past this an exact form is shown as decimals in the report
+FACTOR_BUDGET = 30  # operations; past this `tidy` pulls out common factors instead of factoring
 
 
 @dataclass(frozen=True)
@@ -83,7 +88,7 @@ def solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
         f = P.transpose() * W * r
         KKT = DomainMatrix.vstack(DomainMatrix.hstack(H, -J.transpose()),
                                   DomainMatrix.hstack(J, DomainMatrix.zeros((m, m), K)))
-        z = KKT.lu_solve(DomainMatrix.vstack(-f, rhs_b))
+        z = _lu_solve(KKT, DomainMatrix.vstack(-f, rhs_b))
         qdd = z.extract(range(n), [0])
         lam = z.extract(range(n, n + m), [0])
         tau = M * qdd + h
@@ -94,6 +99,23 @@ def solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
     return out
 
 
+def _lu_solve(A: DomainMatrix, rhs: DomainMatrix) -> DomainMatrix:
+    """A z = rhs exactly. Over a field of rational functions of the parameters, Gaussian
+    elimination pays a polynomial gcd per operation; clearing denominators and solving
+    fraction-free over the polynomial ring costs one division per entry at the end."""
+    K = A.domain
+    if not getattr(K, "is_FractionField", False):
+        return A.lu_solve(rhs)
+    rows, cols = A.shape
+    _, aug = DomainMatrix.hstack(A, rhs).clear_denoms_rowwise(convert=True)
+    R = aug.domain
+    num, den = aug.extract(range(rows), range(cols)).solve_den(
+        aug.extract(range(rows), range(cols, cols + rhs.shape[1])))
+    d = K.convert_from(den, R)
+    return DomainMatrix([[K.convert_from(x, R) / d for x in row] for row in num.to_list()],
+                        num.shape, K)
+
+
 def _sympy(D: DomainMatrix) -> sp.Matrix:
     return D.to_Matrix().applyfunc(tidy)
 
@@ -101,7 +123,7 @@ def _sympy(D: DomainMatrix) -> sp.Matrix:
 def exact_solve(K: sp.Matrix, rhs: sp.Matrix) -> sp.Matrix:
     """Solve K z = rhs exactly over the entries' own field."""
     dK, dr = _domain_matrix(K, rhs)
-    return _sympy(dK.lu_solve(dr))
+    return _sympy(_lu_solve(dK, dr))
 
 
 def _domain_matrix(*matrices: sp.Matrix):
@@ -161,14 +183,40 @@ def _element(e: sp.Expr, domain, base, roots: dict):
 
 def tidy(e: sp.Expr) -> sp.Expr:
     """The canonical exact form shown in reports: a rational function with integer coefficients,
-    radicals and parameters factored out, e.g. √2·l·m·(27g − 1)/12."""
-    e = sp.radsimp(sp.together(sp.expand(e)))
+    radicals and parameters factored out, e.g. √2·l·m·(27g − 1)/12.
+
+    Large expressions keep the exact solver's own canonical form (numerator and denominator
+    cancelled), only over a common denominator: factoring them costs seconds and shows nothing.
+    """
     if not e.free_symbols:
-        return e
+        return _over_common_denominator(sp.expand(e))
+    if sp.count_ops(e) > FACTOR_BUDGET:
+        num, den = sp.fraction(e)
+        return e if _radicals(den) else sp.factor_terms(num) / sp.factor_terms(den)
+    e = sp.together(sp.expand(e))
+    if _radicals(sp.fraction(e)[1]):
+        e = sp.together(sp.radsimp(e))
     radicals = _radicals(e)
     dummies = {r: sp.Dummy() for r in radicals}
     back = {d: r for r, d in dummies.items()}
     return sp.factor(e.xreplace(dummies)).xreplace(back)
+
+
+def _over_common_denominator(e: sp.Expr) -> sp.Expr:
+    """(a√2 + b√3 + c)/d for a number in a field of radicals."""
+    terms = sp.Add.make_args(e)
+    if len(terms) < 2:
+        return e
+    split = [t.as_coeff_Mul() for t in terms]
+    if not all(c.is_Rational and (r == 1 or _is_radical_product(r)) for c, r in split):
+        return sp.radsimp(e)
+    coefficients = [c for c, _ in split]
+    d = reduce(lambda a, b: a * b // gcd(a, b), (c.q for c in coefficients))
+    return _keep_coeff(sp.Rational(1, d), sp.Add(*[t * d for t in terms]))
+
+
+def _is_radical_product(r: sp.Expr) -> bool:
+    return all(_is_radical(f) and f.exp > 0 for f in sp.Mul.make_args(r))
 
 
 def _radicals(e: sp.Expr) -> list[sp.Expr]:

@@ -7,9 +7,12 @@ collection exact bookkeeping, so nothing large is ever simplified afterwards.
 from __future__ import annotations
 
 from collections import defaultdict
+from functools import reduce
+from math import gcd
 from collections.abc import Sequence
 
 import sympy as sp
+from sympy.core.mul import _keep_coeff
 
 Key = tuple[str, int, int]  # ("cos" | "sin" | "1", a, b): the angle q_a + ... + q_b (0-based, inclusive)
 CONSTANT: Key = ("1", 0, -1)
@@ -52,17 +55,35 @@ class TrigSum:
                 out[("cos", a, b)] = out.get(("cos", a, b), 0) + c
         return TrigSum(out)
 
-    def expr(self, q: Sequence[sp.Symbol]) -> sp.Expr:
-        """The closed form, coefficients factored, common factors pulled out."""
-        terms = []
+    def expr(self, q: Sequence[sp.Symbol], *, tidy: bool = True) -> sp.Expr:
+        """The closed form, coefficients factored, common factors pulled out (with `tidy`;
+        without it a plain sum, for models that are only evaluated numerically)."""
+        if not tidy:
+            return sp.Add(*[c * _function(key, q) for key, c in self.terms.items()])
+        terms, coefficients = [], []
         for key in sorted(self.terms, key=_order):
-            c = sp.factor_terms(self.terms[key])
+            c = self.terms[key]
+            c = c if c.is_Number else sp.factor_terms(c)
             if c == 0:
                 continue
-            f, a, b = key
-            angle = sp.Add(*q[a:b + 1])
-            terms.append(c * {"1": sp.Integer(1), "cos": sp.cos(angle), "sin": sp.sin(angle)}[f])
+            terms.append(c * _function(key, q))
+            coefficients.append(c)
+        if all(c.is_Rational for c in coefficients) and len(terms) > 1:
+            content = _rational_content(coefficients)  # what factor_terms would pull out, cheaply
+            return _keep_coeff(content, sp.Add(*[t / content for t in terms]))
         return sp.factor_terms(sp.Add(*terms), clear=True)
+
+
+def _function(key: Key, q: Sequence[sp.Symbol]) -> sp.Expr:
+    f, a, b = key
+    angle = sp.Add(*q[a:b + 1])
+    return {"1": sp.Integer(1), "cos": sp.cos(angle), "sin": sp.sin(angle)}[f]
+
+
+def _rational_content(cs: Sequence[sp.Rational]) -> sp.Rational:
+    num = reduce(gcd, (abs(c.p) for c in cs))
+    den = reduce(lambda a, b: a * b // gcd(a, b), (c.q for c in cs))
+    return sp.Rational(num, den)
 
 
 def _order(key: Key) -> tuple:

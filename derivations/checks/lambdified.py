@@ -95,7 +95,7 @@ class NumericModel:
 
 
 def derive_generic(n: int) -> Model:
-    return derive(generic_robot(n).robot)
+    return derive(generic_robot(n).robot, closed_forms=False)  # only evaluated numerically
 
 
 _GENERIC: dict[int, NumericModel] = {}

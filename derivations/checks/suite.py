@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..assignment import Robot
+from ..errors import BuildFailed
 from ..model import Model, derive
 from . import energy, kinematics, newton_euler
 from .arms import Arm, arm_from_robot, number, random_arms, regular_poses
@@ -104,7 +105,7 @@ CHECKS: dict[str, Check] = {
 }
 
 
-class CheckFailed(Exception):
+class CheckFailed(BuildFailed):
     """Some check failed; the message names each check, its worst case and its error."""
 
     exit_code = 1

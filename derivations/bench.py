@@ -1,0 +1,404 @@
+"""Benchmarks: `python -m derivations.bench [--out bench.md] [--quick]` times the pipeline's stages.
+
+Each stage is a function in `BENCHMARKS` returning table rows; later stages add theirs with
+`@benchmark(title, description)`. Every figure is the best (minimum) of a few repetitions where
+that is cheap, and sympy's cache is cleared before each one, so that a repetition does not reuse
+the previous one's expressions.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+from sympy.core.cache import clear_cache
+
+ROOT = Path(__file__).resolve().parent.parent
+HOMEWORK = ROOT / "data" / "homework.yaml"
+
+
+# --- rows, tables, settings ------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Row:
+    """One measurement: what was timed, for which size or case, and against which target."""
+    what: str
+    case: str
+    seconds: float
+    target: str = ""          # e.g. "< 1 s"; empty: no target
+    met: bool | None = None   # None: no target
+    note: str = ""
+
+
+def limit(seconds: float, bound: float) -> dict:
+    """The target fields of a Row for an absolute bound in seconds."""
+    return {"target": f"< {bound:g} s", "met": seconds < bound}
+
+
+@dataclass(frozen=True)
+class Settings:
+    repeats: int = 3            # best of this many, where cheap
+    budget: float = 10.0        # seconds a measurement may spend on repetitions after the first
+    chains: Sequence[int] = tuple(range(2, 11))      # n for derive()
+    lagrange: Sequence[int] = tuple(range(2, 7))     # n for LagrangesMethod (12 s at n = 6)
+    exact_links: int = 6        # links of the exact-parameter assignment
+    random_cases: int = 200     # random arms in the verification
+    python: str = sys.executable
+
+
+FULL = Settings()
+QUICK = Settings(repeats=1, chains=tuple(range(2, 7)), lagrange=(2, 3, 4), exact_links=4)
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    title: str
+    run: Callable[[Settings], list[Row]]
+    description: str = ""
+
+
+BENCHMARKS: list[Benchmark] = []
+
+
+def benchmark(title: str, description: str = ""):
+    """Register a function (Settings -> list[Row]) as one table of the benchmark."""
+    def register(run: Callable[[Settings], list[Row]]):
+        BENCHMARKS.append(Benchmark(title, run, description))
+        return run
+    return register
+
+
+def best_of(fn: Callable[[], object], settings: Settings, repeats: int | None = None
+            ) -> tuple[float, object]:
+    """The minimum wall time of `fn()` over up to `repeats` runs (fewer if it is slow), and the
+    last run's result. sympy's cache is cleared before each run."""
+    repeats = settings.repeats if repeats is None else repeats
+    times, result = [], None
+    while not times or (len(times) < repeats and sum(times) + times[-1] <= settings.budget):
+        clear_cache()
+        start = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - start)
+    return min(times), result
+
+
+def format_seconds(s: float) -> str:
+    return f"{s:.2f}" if s >= 10 else f"{s:.3g}"
+
+
+COLUMNS = ("what", "n or case", "seconds", "target", "met", "note")
+
+
+def table(rows: Sequence[Row]) -> str:
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "|".join(
+        ["---", "---", "---:", "---", "---", "---"]) + "|"]
+    for r in rows:
+        met = "" if r.met is None else ("yes" if r.met else "no")
+        cells = (r.what, r.case, format_seconds(r.seconds), r.target, met, r.note)
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines)
+
+
+# --- the machine -----------------------------------------------------------------------------
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def machine() -> dict[str, str]:
+    try:
+        cores = len(os.sched_getaffinity(0))  # what nproc prints
+    except AttributeError:
+        cores = os.cpu_count() or 0
+    try:
+        load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        load = "unknown"
+    from .version import code_version
+    return {
+        "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "nproc": str(cores), "cpu": cpu_model(), "python": platform.python_version(),
+        "sympy": sp.__version__, "code": code_version(), "load average (1, 5, 15 min)": load,
+    }
+
+
+# --- sympy.physics.mechanics reference ---------------------------------------------------------
+
+def lagrange_chain(n: int, l, m, g):
+    """(Lagrangian, q) of n uniform rods (length l, mass m, inertia m l²/12 about the centre of
+    mass) joined by revolute joints with relative angles, under gravity −g ŷ."""
+    from sympy.physics import mechanics as me
+    q = me.dynamicsymbols(f"q1:{n + 1}")
+    N = me.ReferenceFrame("N")
+    base = me.Point("O")
+    base.set_vel(N, 0)
+    frame, joint, bodies = N, base, []
+    for i in range(n):
+        frame = frame.orientnew(f"A{i + 1}", "Axis", (q[i], frame.z))
+        com = joint.locatenew(f"G{i + 1}", l / 2 * frame.x)
+        com.v2pt_theory(joint, N, frame)
+        body = me.RigidBody(f"B{i + 1}", com, frame, m,
+                            (me.inertia(frame, 0, 0, m * l**2 / 12), com))
+        body.potential_energy = m * g * me.dot(com.pos_from(base), N.y)
+        bodies.append(body)
+        tip = joint.locatenew(f"P{i + 1}", l * frame.x)
+        tip.v2pt_theory(joint, N, frame)
+        joint = tip
+    return me.Lagrangian(N, *bodies), q
+
+
+def form_lagrange(n: int, l, m, g) -> Callable[[], object]:
+    """A function that forms the chain's equations with LagrangesMethod (the part that is timed)."""
+    from sympy.physics import mechanics as me
+    L, q = lagrange_chain(n, l, m, g)
+
+    def run():
+        return me.LagrangesMethod(L, q).form_lagranges_equations()
+    return run
+
+
+# --- 1. the whole homework -------------------------------------------------------------------
+
+def _stages(stdout: str) -> str:
+    """The CLI's own per-stage timings ("derive  0.49 s", "checks  1.61 s  ..."), for the note."""
+    found = re.findall(r"^(\w+)\s+([\d.]+) s\b", stdout, re.M)
+    return ", ".join(f"{name} {seconds} s" for name, seconds in found)
+
+
+@benchmark("Whole homework", "`python -m derivations results data/homework.yaml --out <tmp>` as "
+           "a subprocess: process start, imports, load, derivation, results.json (and whatever "
+           "else the command does by default, e.g. the numeric checks).")
+def bench_homework(settings: Settings) -> list[Row]:
+    command = [settings.python, "-m", "derivations", "results", str(HOMEWORK)]
+    help_text = subprocess.run(command[:4] + ["--help"], cwd=ROOT, capture_output=True,
+                               text=True).stdout
+    variants = [("`derivations results` (subprocess, defaults)", [])]
+    if "--random-cases" in help_text:  # the command runs the checks: time derivation alone too
+        variants.append(("`derivations results --random-cases -1` (no checks)",
+                         ["--random-cases", "-1"]))
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for what, extra in variants:
+            def run(extra=extra):
+                return subprocess.run(command + ["--out", tmp] + extra, cwd=ROOT, check=True,
+                                      capture_output=True, text=True).stdout
+            seconds, stdout = best_of(run, settings)
+            rows.append(Row(what, "homework (3 links, l, m, g)", seconds,
+                            note=_stages(stdout), **limit(seconds, 2)))
+    return rows
+
+
+# --- 2. M, C, g of n uniform links ------------------------------------------------------------
+
+DERIVE_TARGETS = {6: 1.0, 8: 3.0}
+
+
+def uniform_robot(n: int, l, m, g):
+    from .assignment import Link, Robot
+    return Robot(links=tuple(Link(l, m, l / 2, m * l**2 / 12) for _ in range(n)),
+                 gravity=(0, -g))
+
+
+@benchmark("Model derivation: M, C, g of n uniform links",
+           "`derive(robot)` for n links of symbolic length l, mass m, inertia m l²/12, gravity "
+           "(0, −g), beside sympy.physics.mechanics `LagrangesMethod(L, q)."
+           "form_lagranges_equations()` for the same chain (forming the equations only).")
+def bench_derive(settings: Settings) -> list[Row]:
+    from .model import derive
+    l, m, g = sp.symbols("l m g", positive=True)
+    lagrange = {}
+    rows = []
+    for n in settings.lagrange:
+        lagrange[n], _ = best_of(form_lagrange(n, l, m, g), settings)
+    for n in settings.chains:
+        robot = uniform_robot(n, l, m, g)
+        seconds, _ = best_of(lambda: derive(robot), settings)
+        target = limit(seconds, DERIVE_TARGETS[n]) if n in DERIVE_TARGETS else {}
+        note = ""
+        if n in lagrange:
+            note = f"{seconds / lagrange[n]:.3g} × LagrangesMethod"
+        rows.append(Row("`derive` (M, C, g, J, J̇q̇, p)", str(n), seconds, note=note, **target))
+        if n in lagrange:
+            rows.append(Row("LagrangesMethod.form_lagranges_equations", str(n), lagrange[n],
+                            note=f"ratio derive / LagrangesMethod = {seconds / lagrange[n]:.3g}"))
+    return rows
+
+
+# --- 3. an exact-parameter assignment --------------------------------------------------------
+
+POSE = ("pi/12", "pi/6", "-pi/4", "pi/3", "-5*pi/12", "pi/2")
+
+
+def exact_assignment_yaml(n: int) -> str:
+    q = ", ".join(POSE[i % len(POSE)] for i in range(n))
+    links = "".join("    - {length: 1, mass: 1}\n" for _ in range(n))
+    return (f"name: bench-exact-{n}\nparameters: {{}}\nrobot:\n  gravity: [0, -981/100]\n"
+            f"  links:\n{links}state:\n  q: [{q}]\ntask:\n  pdd: [-1, 1/2]\n"
+            "costs: [joint, absolute, inertia, torque]\n")
+
+
+@benchmark("Exact solutions with numeric parameters",
+           "An assignment of equal links (length 1, mass 1, gravity (0, −981/100)) at a pose of "
+           "multiples of π/12, p̈ = (−1, 1/2): load and derivation (model, exact state, the four "
+           "costs solved exactly), against LagrangesMethod forming the same chain's equations.")
+def bench_exact(settings: Settings) -> list[Row]:
+    from .assignment import load
+    from .derive import derivation
+    from .model import at_state, derive
+    from .solutions import solve_all
+    n = settings.exact_links
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"exact{n}.yaml"
+        path.write_text(exact_assignment_yaml(n))
+        total, d = best_of(lambda: derivation(load(path)), settings)
+        a = d.assignment
+        # the stages of the same work, for where the time goes
+        t_load, _ = best_of(lambda: load(path), settings)
+        t_derive, model = best_of(lambda: derive(a.robot), settings)
+        t_state, state = best_of(lambda: at_state(model, a.q, a.qd), settings)
+        t_solve, _ = best_of(lambda: solve_all(a, state), settings)
+    one = sp.Integer(1)
+    reference, _ = best_of(form_lagrange(n, one, one, sp.Rational(981, 100)), settings)
+    case = f"{n} links, q = ({', '.join(POSE[i % len(POSE)] for i in range(n))})"
+    bound = reference / 10
+    return [
+        Row("load + derivation (4 costs, exact)", case, total,
+            target=f"< LagrangesMethod / 10 = {bound:.3g} s", met=total < bound,
+            note=f"{total / reference:.3g} × LagrangesMethod"),
+        Row("  load", case, t_load),
+        Row("  derive", case, t_derive),
+        Row("  at_state", case, t_state),
+        Row("  solve_all (4 costs)", case, t_solve),
+        Row("LagrangesMethod.form_lagranges_equations", f"{n} links, l = m = 1, g = 981/100",
+            reference),
+    ]
+
+
+# --- 4. verification -------------------------------------------------------------------------
+
+def checks_child(path: str, random_cases: int) -> None:
+    """Run in a fresh process: load, derive and run every check; print the timings as JSON."""
+    t0 = time.perf_counter()
+    from .assignment import load
+    from .checks import failures, run_checks
+    from .derive import derivation
+    t1 = time.perf_counter()
+    a = load(path)
+    d = derivation(a)
+    t2 = time.perf_counter()
+    results = run_checks(a.robot, a.values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                         random_cases=random_cases)
+    t3 = time.perf_counter()
+    print(json.dumps({"imports": t1 - t0, "derivation": t2 - t1, "checks": t3 - t2,
+                      "results": len(results), "failed": len(failures(results))}))
+
+
+def _verdict(report: dict) -> str:
+    if report["failed"]:
+        return f"{report['failed']} of {report['results']} checks FAILED"
+    return f"{report['results']} checks, all passed"
+
+
+@benchmark("Verification", "`run_checks` for the homework plus random arms: cold in a fresh "
+           "process (the random arms' generic models are derived), and warm (models cached).")
+def bench_checks(settings: Settings) -> list[Row]:
+    from .assignment import load
+    from .checks import failures, run_checks
+    from .derive import derivation
+    cases = settings.random_cases
+    code = ("import sys; from derivations.bench import checks_child; "
+            "checks_child(sys.argv[1], int(sys.argv[2]))")
+
+    def cold():
+        out = subprocess.run([settings.python, "-c", code, str(HOMEWORK), str(cases)], cwd=ROOT,
+                             check=True, capture_output=True, text=True)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+    # the best whole process and the best run_checks inside one, over the same repetitions
+    runs = []
+    best_of(lambda: runs.append((time.perf_counter(), cold(), time.perf_counter())), settings)
+    wall = min(end - start for start, _, end in runs)
+    inner = min(runs, key=lambda r: r[1]["checks"])[1]
+    a = load(HOMEWORK)
+    d = derivation(a)
+
+    def warm():
+        return run_checks(a.robot, a.values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                          random_cases=cases)
+    warm()  # derives and caches the generic models in this process
+    t_warm, results = best_of(warm, settings)
+    warm_report = {"results": len(results), "failed": len(failures(results))}
+    case = f"homework + {cases} random arms"
+    return [
+        Row("fresh process: start, imports, load, derivation, checks", case, wall,
+            note=f"imports {inner['imports']:.2f} s, derivation {inner['derivation']:.2f} s",
+            **limit(wall, 5)),
+        Row("`run_checks`, cold (in that process)", case, inner["checks"],
+            note=_verdict(inner), **limit(inner["checks"], 5)),
+        Row("`run_checks`, warm (generic models cached)", case, t_warm,
+            note=_verdict(warm_report), **limit(t_warm, 5)),
+    ]
+
+
+# --- the command -----------------------------------------------------------------------------
+
+def render(machine_info: dict[str, str], sections: Sequence[tuple[Benchmark, list[Row]]],
+           settings: Settings) -> str:
+    head = ["# Benchmark", "",
+            "Wall-clock seconds, best of up to "
+            f"{settings.repeats} repetitions (fewer where one takes long); sympy's cache is "
+            "cleared before each. The machine may be shared: compare figures from one run.", ""]
+    head += [f"- {k}: {v}" for k, v in machine_info.items()]
+    parts = ["\n".join(head)]
+    for i, (b, rows) in enumerate(sections, 1):
+        parts.append(f"## {i}. {b.title}\n\n{b.description}\n\n{table(rows)}".replace(
+            "\n\n\n", "\n\n"))
+    return "\n\n".join(parts) + "\n"
+
+
+def run(settings: Settings, out: Path | None, benchmarks: Sequence[Benchmark] | None = None,
+        echo: Callable[[str], None] = print) -> str:
+    """Run the benchmarks, print each table as it is done and write the Markdown to `out`."""
+    info = machine()
+    sections = []
+    for b in BENCHMARKS if benchmarks is None else benchmarks:
+        start = time.perf_counter()
+        rows = b.run(settings)
+        sections.append((b, rows))
+        echo(f"\n## {b.title}  ({time.perf_counter() - start:.1f} s)\n\n{table(rows)}")
+    text = render(info, sections, settings)
+    if out is not None:
+        from .files import write_atomic
+        write_atomic(Path(out), text)
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m derivations.bench", description=__doc__)
+    parser.add_argument("--out", default="bench.md", help="Markdown file to write (bench.md)")
+    parser.add_argument("--quick", action="store_true",
+                        help="one repetition, smaller chains (about a minute less)")
+    args = parser.parse_args(argv)
+    run(QUICK if args.quick else FULL, Path(args.out))
+    print(f"\nwrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,86 @@
+"""The benchmark runs end to end at tiny sizes and writes one well-formed table per benchmark.
+
+No timing assertions: the machines are shared and noisy.
+"""
+import re
+
+import pytest
+import sympy as sp
+
+from derivations import bench
+
+TINY = bench.Settings(repeats=1, chains=(2, 3), lagrange=(2,), exact_links=2, random_cases=0)
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench") / "bench.md"
+    printed = []
+    bench.run(TINY, out, echo=printed.append)
+    return out.read_text(), printed
+
+
+def tables(text):
+    """{section heading: [row cells]} for every Markdown table in the text."""
+    found, heading = {}, None
+    for line in text.splitlines():
+        if line.startswith("## "):
+            heading = line[3:]
+            found[heading] = []
+        elif line.startswith("|") and heading is not None:
+            found[heading].append([c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]])
+    return found
+
+
+def test_header_names_the_machine_and_the_date(written):
+    text, _ = written
+    head = text.split("\n## ", 1)[0]
+    for key in ("date", "nproc", "cpu", "python", "sympy"):
+        assert re.search(rf"^- {key}: \S", head, re.M), key
+    assert re.search(r"^- date: \d{4}-\d{2}-\d{2}", head, re.M)
+
+
+def test_one_table_per_benchmark_with_positive_seconds(written):
+    text, printed = written
+    found = tables(text)
+    assert len(found) == len(bench.BENCHMARKS) == len(printed)
+    for heading, rows in found.items():
+        header, rule, *body = rows
+        assert header == list(bench.COLUMNS), heading
+        assert len(rule) == len(bench.COLUMNS)
+        assert body, f"{heading}: no rows"
+        for what, case, seconds, target, met, _note in body:
+            assert what and case, heading
+            assert float(seconds) > 0, (heading, what, case)
+            assert met in (("yes", "no") if target else ("",)), (heading, what, target, met)
+
+
+def test_sizes_follow_the_settings(written):
+    found = tables(written[0])
+    derive = next(rows for h, rows in found.items() if h.startswith("2."))
+    sizes = [r[1] for r in derive[2:] if r[0].startswith("`derive`")]
+    assert sizes == ["2", "3"]
+    assert any(r[0].startswith("LagrangesMethod") and r[1] == "2" for r in derive[2:])
+    exact = next(rows for h, rows in found.items() if h.startswith("3."))
+    assert exact[2][1].startswith("2 links")
+
+
+def test_the_exact_assignment_is_a_valid_six_link_file(tmp_path):
+    from derivations.assignment import load
+    path = tmp_path / "six.yaml"
+    path.write_text(bench.exact_assignment_yaml(6))
+    a = load(path)
+    assert a.robot.dof == 6 and len(a.q) == 6 and [c.id for c in a.costs] == [
+        "joint", "absolute", "inertia", "torque"]
+    assert a.robot.gravity[1] == sp.Rational(-981, 100)
+
+
+def test_best_of_keeps_the_minimum_and_stops_on_budget():
+    calls = []
+    seconds, result = bench.best_of(lambda: calls.append(1) or len(calls),
+                                    bench.Settings(repeats=4, budget=10))
+    assert len(calls) == 4 and result == 4 and seconds >= 0
+    slow = bench.Settings(repeats=5, budget=0)
+    calls.clear()
+    bench.best_of(lambda: calls.append(1), slow)
+    assert len(calls) == 1
