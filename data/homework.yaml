@@ -25,3 +25,10 @@ state:
 task:
   pdd: [-1, 0]
 costs: [joint, absolute, inertia, torque]
+editions:
+  zh:
+    title: 三连杆平面机械臂的冗余度求解
+    description: >-
+      三根相同的均质连杆（长 l、质量 m）组成的平面机械臂在竖直平面内运动，受重力作用。机械臂在位姿 q
+      处静止，末端需获得加速度 p̈。三个关节对应两个任务坐标，因此 q̈ 由代价函数的极小化来选取；关节力矩由
+      τ = M(q) q̈ + C(q, q̇) q̇ + g(q) 给出。

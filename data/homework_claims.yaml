@@ -37,6 +37,9 @@ submission:
   file: 000_16a43682546cca11.txt
   sha256: bb91a6b9b4f295ae9f034810610619186c4d66700aba6dadb626b690054d7c41
   language: zh
+sections:   # the submission's headings in English, for the English report
+  "0. 问题分析": "0. Analysis of the problem"
+  "4. 力矩最小代价": "4. Minimum-torque cost"
 symbols: {L: l, l: l, m: m, g: g, q_1: q_1, q_2: q_2, q_3: q_3,
           ddq_1: qdd_1, ddq_2: qdd_2, ddq_3: qdd_3}
 

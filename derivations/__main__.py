@@ -38,7 +38,8 @@ def _results(args) -> int:
               flush=True)
     out = Path(args.out)
     write_atomic(out / "results.json",
-                 dumps(to_json(d, code_version=code_version(), checks=checks, claims=claims)))
+                 dumps(to_json(d, code_version=code_version(), checks=checks, claims=claims,
+                               random_arms=max(args.random_cases, 0))))
     print(f"results          {out / 'results.json'}")
     return 0
 

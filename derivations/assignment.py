@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import hashlib
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +17,9 @@ from .errors import InputError
 from .expressions import ACCEPTED, parse_expression
 
 BUILTIN_COSTS = ("joint", "absolute", "inertia", "torque")
-TOP_KEYS = {"name", "title", "description", "parameters", "robot", "state", "task", "costs"}
+TOP_KEYS = {"name", "title", "description", "editions", "parameters", "robot", "state", "task",
+            "costs"}
+EDITIONS = ("en", "zh")
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 SYMBOL_PATTERN = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 RESERVED = {"pi", "q", "qd", "qdd", "t", "E", "I"}
@@ -78,6 +80,7 @@ class Assignment:
     source: str  # the path as given
     sha256: str
     lines: dict[str, int]  # key path -> line in the source
+    editions: dict[str, dict[str, str]] = field(default_factory=dict)  # edition -> title, description
 
     @property
     def symbols(self) -> dict[str, sp.Symbol]:
@@ -260,6 +263,10 @@ def load(path: str | Path) -> Assignment:
                      accepted="letters, digits, '_', '-' and '.', starting with a letter or digit")
     title = r.text(top.get("title", name), "title")
     description = r.text(top.get("description", ""), "description")
+    editions = {}
+    for edition, spec in r.mapping(top.get("editions", {}), "editions", set(EDITIONS)).items():
+        spec = r.mapping(spec, f"editions.{edition}", {"title", "description"})
+        editions[edition] = {k: r.text(v, f"editions.{edition}.{k}") for k, v in spec.items()}
 
     parameters = _parameters(r, top["parameters"])
     values = {p.symbol: p.value for p in parameters.values() if p.value is not None}
@@ -288,7 +295,7 @@ def load(path: str | Path) -> Assignment:
     costs = _costs(r, top.get("costs", list(BUILTIN_COSTS)), n, values)
     return Assignment(name=name, title=title, description=description, parameters=parameters,
                       robot=Robot(links=links, gravity=gravity), q=q, qd=qd, pdd=pdd, costs=costs,
-                      source=source, sha256=digest, lines=lines)
+                      source=source, sha256=digest, lines=lines, editions=editions)
 
 
 def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:

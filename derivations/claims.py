@@ -59,6 +59,8 @@ bias torque h = C q̇ + g, W = the cost's weight, τ = M q̈ + h.
 """
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import time
 import zlib
@@ -84,7 +86,7 @@ VERDICTS = ("correct", "wrong", "unparsed")
 DRAWS = 5            # random draws per claim
 RTOL = 1e-8          # numeric agreement, relative to the size of the values
 
-TOP_KEYS = {"assignment", "submission", "symbols", "claims"}
+TOP_KEYS = {"assignment", "submission", "symbols", "sections", "claims"}
 KINDS = ("value", "definition", "formula", "statement")
 COMMON_KEYS = {"id", "section", "kind", "export", "note", "remark"}
 KIND_KEYS = {
@@ -128,12 +130,17 @@ class Verdict:
     quantity: str | None = None
     cost: str | None = None
     judged_by: str = "computation"  # computation | claims file | parser
+    section_en: str = ""         # the heading in English, from the file's `sections:`
+    claimed_latex: str = ""      # a statement's formula, where it has one
+    original: str = ""           # a statement in the submission's own words
 
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "section": self.section, "kind": self.kind,
+        return {"id": self.id, "section": self.section,
+                "section_en": self.section_en or self.section, "kind": self.kind,
                 "quantity": self.quantity, "cost": self.cost, "verdict": self.verdict,
                 "claimed": self.claimed, "computed": self.computed, "diagnosis": self.diagnosis,
-                "reason": self.reason, "judged_by": self.judged_by}
+                "reason": self.reason, "judged_by": self.judged_by,
+                "claimed_latex": self.claimed_latex, "original": self.original}
 
 
 @dataclass(frozen=True)
@@ -176,7 +183,9 @@ def judge(claims_path: str | Path, derivation=None) -> Judgement:
         raise InputError(f"the claims answer {spec.assignment_path}, but the derivation is of "
                          f"{derivation.assignment.source}", file=spec.source, key="assignment")
     judge_ = _Judge(spec, derivation)
-    verdicts = tuple(judge_.claim(i, c) for i, c in enumerate(spec.claims))
+    verdicts = tuple(dataclasses.replace(judge_.claim(i, c),
+                                         section_en=spec.sections.get(str(c.get("section")), ""))
+                     for i, c in enumerate(spec.claims))
     return Judgement(spec.source, str(spec.assignment_path), verdicts,
                      time.perf_counter() - start)
 
@@ -209,6 +218,7 @@ class _Spec:
     symbols: dict[str, str]
     claims: list[dict[str, Any]]
     lines: dict[str, int]
+    sections: dict[str, str] = field(default_factory=dict)  # submission's heading -> English
 
     def fail(self, index: int | None, key: str, message: str, accepted: str | None = None
              ) -> InputError:
@@ -251,6 +261,11 @@ def _read(path: str | Path) -> _Spec:
         raise spec.fail(None, "symbols", "expected a mapping: name in the submission -> symbol",
                         "e.g. {L: l, q_1: q_1, ddq_1: qdd_1}")
     spec.symbols = {str(k): v for k, v in symbols.items()}
+    sections = data.get("sections") or {}
+    if not isinstance(sections, dict) or not all(isinstance(v, str) for v in sections.values()):
+        raise spec.fail(None, "sections", "expected a mapping: a heading of the submission -> "
+                        "its English title", 'e.g. {"4. 力矩最小代价": "4. Minimum-torque cost"}')
+    spec.sections = {str(k): v for k, v in sections.items()}
     claims = data["claims"]
     if not isinstance(claims, list) or not claims:
         raise spec.fail(None, "claims", "expected a non-empty list of claims")
@@ -423,7 +438,9 @@ class _Judge:
         if kind == "statement":
             reason = " ".join(str(claim["reason"]).split())
             diagnosis = "" if claim["verdict"] == "correct" else _first_sentence(reason)
-            return Verdict(**base, verdict=claim["verdict"], claimed=claimed, diagnosis=diagnosis,
+            return Verdict(**base, verdict=claim["verdict"], claimed=claim["text"],
+                           claimed_latex=claim.get("latex", ""), diagnosis=diagnosis,
+                           original=str(claim.get("original", "")),
                            reason=reason, judged_by="claims file")
         try:
             if kind == "value":
@@ -770,7 +787,7 @@ class _Judge:
                     continue
                 how, at, _ = self.verify(i, ctx, lhs, rhs, rng)
                 if how is not None:
-                    words = f"a missing transpose: {text[a:b]} should be {text[a:b]}^{{\\top}}"
+                    words = f"a missing transpose: ${text[a:b]}$ should be ${text[a:b]}^{{\\top}}$"
                     return ("wrong", f"{texts['lhs']} = {texts['rhs']}", words,
                             f"the shapes do not fit ({error.message}); with {text[a:b]}^{{\\top}} "
                             f"the formula holds{at or ' identically'}")
@@ -1054,14 +1071,14 @@ def _mutations(node: MatrixNode):
     """(description, replacement) for the common slips at `node`: inverse, transpose."""
     square = node.shape[0] == node.shape[1] and node.shape != (1, 1)
     if node.op == "inv":
-        yield f"an inverse too many: {node.text} should be {node.args[0].text}", node.args[0]
+        yield f"an inverse too many: ${node.text}$ should be ${node.args[0].text}$", node.args[0]
     elif square and node.op != "num":
-        yield (f"a missing inverse: {node.text} should be {_wrap(node.text)}^{{-1}}",
+        yield (f"a missing inverse: ${node.text}$ should be ${_wrap(node.text)}^{{-1}}$",
                MatrixNode("inv", (node,), node.shape, text=f"{_wrap(node.text)}^{{-1}}"))
     if node.op == "T" and square:
-        yield f"a transpose too many: {node.text} should be {node.args[0].text}", node.args[0]
+        yield f"a transpose too many: ${node.text}$ should be ${node.args[0].text}$", node.args[0]
     elif square and node.op not in ("num", "inv"):
-        yield (f"a missing transpose: {node.text} should be {_wrap(node.text)}^{{\\top}}",
+        yield (f"a missing transpose: ${node.text}$ should be ${_wrap(node.text)}^{{\\top}}$",
                MatrixNode("T", (node,), node.shape, text=f"{_wrap(node.text)}^{{\\top}}"))
 
 

@@ -80,9 +80,10 @@ def _check(c: dict) -> dict[str, Any]:
             "verdict": "pass" if c["passed"] else "FAIL"}
 
 
-def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[str, str]
-          ) -> dict[str, Any]:
+def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[str, str],
+          edition: str = "en") -> dict[str, Any]:
     """The context for one report. `figures` maps a figure's name to its relative path."""
+    own = results.get("editions", {}).get(edition, {})
     sols = results["solutions"]
     costs = [_cost(cid, s, i) for i, (cid, s) in enumerate(sols.items())]
     general, at = results["model"]["general"], results["model"]["at_state"]
@@ -92,8 +93,9 @@ def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[
                 for key in ("qdd", "tau")}
     checks = [_check(c) for c in results.get("checks", [])]
     return {
-        "name": results["name"], "title": results["title"],
-        "description": results.get("description", ""),
+        "name": results["name"], "title": own.get("title", results["title"]),
+        "description": own.get("description", results.get("description", "")),
+        "edition": edition,
         "n": n, "joints": list(range(1, n + 1)),
         "parameters": [{"name": k, **v, "value": number(results["parameters"][k])
                         if results["parameters"][k] is not None else None,
@@ -118,11 +120,28 @@ def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[
         "checks_assignment": [c for c in checks if c["scope"] == "assignment"],
         "checks_random": [c for c in checks if c["scope"] == "random"],
         "checks_passed": all(c["passed"] for c in checks),
-        "random_cases": max((c["cases"] for c in checks if c["scope"] == "random"), default=0),
+        "random_cases": results.get("check_sample", {}).get("random_arms", 0),
+        "random_links": results.get("check_sample", {}).get("random_links", [2, 6]),
+        "parameters_set_to_1": results.get("check_sample", {}).get("parameters_set_to_1", []),
         "claims": results.get("claims"),
+        **_claims(results.get("claims")),
         "figures": figures,
         "provenance": provenance,
     }
+
+
+def _claims(claims: list[dict] | None) -> dict[str, Any]:
+    """Verdict counts, and the wrong claims grouped by the cost whose section they stand in."""
+    if not claims:
+        return {"claim_counts": None, "corrections": {}}
+    counts = {v: sum(c["verdict"] == v for c in claims) for v in ("correct", "wrong", "unparsed")}
+    section_cost = {c["section"]: c["cost"] for c in claims if c.get("cost")}
+    corrections: dict[str, list[dict]] = {}
+    for c in claims:
+        cost = c.get("cost") or section_cost.get(c["section"])
+        if c["verdict"] != "correct" and cost:
+            corrections.setdefault(cost, []).append(c)
+    return {"claim_counts": {"total": len(claims), **counts}, "corrections": corrections}
 
 
 def _entries(m: dict) -> list[dict[str, Any]]:

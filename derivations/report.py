@@ -89,14 +89,14 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
         log(f"figures {time.perf_counter() - t:6.2f} s")
         t = time.perf_counter()
         prov = provenance(results)
-        ctx = _context.build(results, provenance=prov, figures=figs)
+        ctx = _context.build(results, provenance=prov, figures=figs, edition=edition)
         kwargs = {"root": templates} if templates else {}
         markdown = render(ctx, name=name, edition=edition, **kwargs)
         md_path = staging / f"{stem}.md"
         md_path.write_text(markdown, encoding="utf-8")
         log(f"render  {time.perf_counter() - t:6.2f} s")
         sha = publish.sha256_file(md_path)
-        meta = {"title": results["title"], "source_sha256": sha,
+        meta = {"title": ctx["title"], "source_sha256": sha,
                 "assignment": f"{prov['assignment']} (sha256 {prov['assignment_sha256'][:12]})",
                 "code_version": prov["code_version"], "build_date": prov["build_date"]}
         done = publish.build(md_path, staging, stem, edition=edition, metadata=meta,

@@ -76,7 +76,7 @@ def norms(s: Solution, values: dict) -> dict[str, float | None]:
 
 
 def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None,
-            claims: list | None = None) -> dict[str, Any]:
+            claims: list | None = None, random_arms: int = 0) -> dict[str, Any]:
     a, values = d.assignment, d.values
     no_values: dict = {}
     general = {k: matrix(getattr(d.model, k), no_values)
@@ -95,6 +95,7 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
     out = {
         "name": a.name,
         "title": a.title,
+        "editions": a.editions,
         "source": {"path": _portable(a.source), "sha256": a.sha256},
         "code_version": code_version,
         "description": a.description,
@@ -116,7 +117,11 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
         "solutions": solutions,
     }
     if checks is not None:
+        from .checks.suite import RANDOM_LINKS
         out["checks"] = checks
+        out["check_sample"] = {"random_arms": random_arms, "random_links": list(RANDOM_LINKS),
+                               "parameters_set_to_1": [p for p, v in out["parameters"].items()
+                                                       if v is None]}
     if claims is not None:
         out["claims"] = claims
     return out

@@ -142,7 +142,7 @@ def test_judge_json_is_plain_json(homework):
     assert json.loads(json.dumps(records)) == records
     assert len(records) == len(SEED["claims"])
     keys = {"id", "section", "kind", "quantity", "cost", "verdict", "claimed", "computed",
-            "diagnosis", "reason", "judged_by"}
+            "diagnosis", "reason", "judged_by", "section_en", "claimed_latex", "original"}
     assert all(set(r) == keys for r in records)
 
 
@@ -220,7 +220,7 @@ def test_altered_formulas_are_wrong_with_a_diagnosis(claims_file, homework, cid,
     lagrangian = "analysis.lagrangian" if cid.startswith("analysis") else "D.lagrangian"
     v = judge(claims_file([BY_ID[lagrangian], altered(cid, **{side: text})]), homework).verdicts[1]
     assert v.verdict == "wrong"
-    assert v.diagnosis.startswith(words), v.diagnosis
+    assert v.diagnosis.replace("$", "").startswith(words), v.diagnosis  # math is set in $...$
 
 
 def test_a_formula_without_its_given_is_wrong(claims_file, homework):

@@ -39,6 +39,7 @@ from .finite_differences import FIRST_STEP, QUADRATIC_STEP, along, gradient, hes
 from .lambdified import NumericModel, generic_model, preload_generic
 from .optimality import BUILTIN, NumericCost, minimise, perturbation_decrease, solve_kkt
 
+RANDOM_LINKS = (2, 6)  # link counts of the random arms, inclusive
 EXACT = 1e-9       # two closed forms in double precision
 DIFFERENCE = 1e-6  # closed form vs central differences
 PERTURBATION = 1e-12  # cost drop relative to the cost's size: the difference's round-off is ~ε
@@ -424,7 +425,8 @@ def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
     collector = Collector()
     model = derive(robot) if model is None else model
     n = model.dof
-    counts = sorted(set(rng.integers(2, 7, random_cases).tolist())) if random_cases else []
+    counts = sorted(set(rng.integers(RANDOM_LINKS[0], RANDOM_LINKS[1] + 1, random_cases).tolist())
+                    ) if random_cases else []
     rng = np.random.default_rng(seed)
     if counts:
         preload_generic(counts, workers or min(2, os.cpu_count() or 1))
@@ -484,7 +486,7 @@ def solution_errors(cost: NumericCost, arm: Arm, q, qd, qdd, tau, value) -> dict
 
 
 def _random_checks(collector, rng, random_cases, minimise_cases):
-    links = rng.integers(2, 7, random_cases)
+    links = rng.integers(RANDOM_LINKS[0], RANDOM_LINKS[1] + 1, random_cases)
     index = np.arange(random_cases)
     per_count = {n: index[links == n] for n in sorted(set(links.tolist()))}
     share = (random_cases if minimise_cases is None  # SLSQP cases per cost and link count

@@ -8,6 +8,9 @@
 -- latex: display math becomes a numbered equation environment (the typst and
 --        HTML outputs number display equations too), and SVG figures point at
 --        the PDF conversions that derivations.publish writes next to the .tex.
+--        An equation's id ([$$ ... $$]{#eq:<id>}) becomes its \label inside the
+--        environment, so that \ref gives the equation's number (the span's own
+--        anchor would name the section) and derivations.verify finds the id.
 
 local function check_src(src)
   if src:match("^%a[%w+.-]*:") then
@@ -42,17 +45,41 @@ function Image(img)
   return img
 end
 
+local function equation(text, label)
+  return "\\begin{equation}" .. (label or "") .. "\n"
+    .. text:gsub("^%s+", ""):gsub("%s+$", "") .. "\n\\end{equation}"
+end
+
+local function unleft_norm(text)
+  return (text:gsub("\\left%s*\\lVert", "\\lVert"):gsub("\\right%s*\\rVert", "\\rVert"))
+end
+
 function Math(m)
   -- texmath turns \left\lVert x \right\rVert_2 into a bare ‖x‖ with the subscript set
   -- below (typst) or loose (MathML); \lVert x \rVert_2 converts right everywhere.
-  m.text = m.text:gsub("\\left%s*\\lVert", "\\lVert"):gsub("\\right%s*\\rVert", "\\rVert")
+  m.text = unleft_norm(m.text)
   if FORMAT:match("html") and m.mathtype == "DisplayMath" then
     -- a box to hang the CSS-counter equation number on
     return pandoc.Span({m}, {class = "display-equation"})
   end
   if FORMAT:match("latex") and m.mathtype == "DisplayMath" then
-    return pandoc.RawInline("latex",
-      "\\begin{equation}\n" .. m.text:gsub("^%s+", ""):gsub("%s+$", "") .. "\n\\end{equation}")
+    return pandoc.RawInline("latex", equation(m.text))
   end
   return m
+end
+
+function Span(span)
+  -- Inline elements are filtered bottom-up, so the Math inside is already the raw
+  -- equation environment; a Math still in place is converted here the same way.
+  if not (FORMAT:match("latex") and span.identifier:match("^eq:") and #span.content == 1) then
+    return nil
+  end
+  local inner, label = span.content[1], "\\label{" .. span.identifier .. "}"
+  local open = "\\begin{equation}"
+  if inner.t == "RawInline" and inner.format == "latex" and inner.text:sub(1, #open) == open then
+    return pandoc.RawInline("latex", open .. label .. inner.text:sub(#open + 1))
+  elseif inner.t == "Math" and inner.mathtype == "DisplayMath" then
+    return pandoc.RawInline("latex", equation(unleft_norm(inner.text), label))
+  end
+  return nil
 end

@@ -1,0 +1,304 @@
+"""derivations.verify: the published equations are the computed ones, and the PDF names its source.
+
+Mutation tests: each edits one thing in a copy of the built homework and checks that verify
+names it (file, id or line, expected and found); the untouched copy passes.
+"""
+import json
+import re
+import shutil
+
+import pytest
+
+from derivations import verify as v
+
+
+@pytest.fixture
+def report(homework_report, tmp_path):
+    """A copy of the built homework to edit, and its results."""
+    out = tmp_path / "homework"
+    shutil.copytree(homework_report, out)
+    return out, json.loads((out / "results.json").read_text(encoding="utf-8"))
+
+
+def md_path(out):
+    return out / "homework.md"
+
+
+def edit(path, old, new, within=None):
+    """Replace `old` by `new` once, inside the equation span `within` (an id) if given."""
+    text = path.read_text(encoding="utf-8")
+    if within:
+        m = re.search(r"\[\$\$\n(.*?)\n\$\$\]\{#eq:" + re.escape(within) + r"\}", text, re.S)
+        assert m and old in m.group(1), f"{old!r} not in eq:{within}"
+        start, end = m.span(1)
+        text = text[:start] + m.group(1).replace(old, new, 1) + text[end:]
+    else:
+        assert text.count(old) == 1, f"{old!r} occurs {text.count(old)} times"
+        text = text.replace(old, new)
+    path.write_text(text, encoding="utf-8")
+
+
+def md_problems(out, results):
+    """Problems about the Markdown itself (an edit also changes its sha256, which the PDF,
+    HTML and .tex then no longer name: that is tested on its own below)."""
+    return [p for p in v.verify(out, results) if p.file == "homework.md"]
+
+
+def test_untouched_report_passes(report):
+    out, results = report
+    assert v.verify(out, results) == []
+
+
+def test_a_changed_coefficient_is_named(report):
+    out, results = report
+    edit(md_path(out), r"27 g - 1", r"28 g - 1", within="solutions.joint.tau")
+    problems = md_problems(out, results)
+    assert len(problems) == 1, problems
+    p = problems[0]
+    assert p.where.startswith("eq:solutions.joint.tau (line ")
+    assert "entry (1)" in p.message and "27 g - 1" in p.message and "28 g - 1" in p.message
+
+
+def test_a_changed_sign_in_an_aligned_entry_is_named(report):
+    out, results = report
+    edit(md_path(out), r"J_{13} &= - l \sin", r"J_{13} &= l \sin", within="model.general.J")
+    problems = md_problems(out, results)
+    assert [p.where.split(" ")[0] for p in problems] == ["eq:model.general.J"], problems
+    assert problems[0].message.startswith("J_{13}: expected - l \\sin")
+
+
+def test_a_changed_subscript_is_named(report):
+    out, results = report
+    edit(md_path(out), r"g_{3} &= \frac{g l m \cos{\left(q_{1} + q_{2} + q_{3} \right)}}{2}",
+         r"g_{3} &= \frac{g l m \cos{\left(q_{1} + q_{2} + q_{2} \right)}}{2}",
+         within="model.general.g")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:model.general.g"), problems
+    assert problems[0].message.startswith("g_{3}: expected")
+
+
+def test_a_moved_entry_index_is_named(report):
+    out, results = report
+    # M is symmetric, so M_{31} has the right value, but the upper triangle now misses M_{13}
+    edit(md_path(out), "M_{13} &=", "M_{31} &=", within="model.general.M")
+    problems = md_problems(out, results)
+    assert [p.message.split(" is")[0] for p in problems] == ["M_{13}"], problems
+
+
+def test_a_changed_entry_of_a_matrix_at_the_state_is_named(report):
+    out, results = report
+    edit(md_path(out), r"\frac{13 l^{2} m}{6} & \frac{5 l^{2} m}{3}",
+         r"\frac{13 l^{2} m}{6} & \frac{5 l^{2} m}{6}", within="model.at_state.M")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:model.at_state.M"), problems
+    assert "entry (2, 2)" in problems[0].message
+
+
+def test_a_changed_state_is_named(report):
+    out, results = report
+    edit(md_path(out), r"\ddot{p} = \begin{pmatrix} -1 \\ 0 \end{pmatrix}",
+         r"\ddot{p} = \begin{pmatrix} 1 \\ 0 \end{pmatrix}", within="state")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:state"), problems
+    assert problems[0].message.startswith(r"\ddot{p}: entry (1): expected -1")
+
+
+def test_a_changed_method_formula_is_named(report):
+    out, results = report
+    edit(md_path(out), r"\right)^{-1} b", r"\right)^{-1} \ddot{p}", within="method.lambda")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:method.lambda"), problems
+    assert "expected the formula" in problems[0].message
+
+
+def test_a_wrong_formula_fails_its_matrix_identity(monkeypatch):
+    wrong = v.FORMULAS_BY_ID["method.qdd"].latex.replace(r"W^{-1} J^{\top} \left", r"W J^{\top} \left")
+    problems = v._matrix_identities("method.qdd", wrong, __import__("numpy").random.default_rng(0))
+    assert problems and "does not hold for random matrices" in problems[0]
+    right = v.FORMULAS_BY_ID["method.qdd"].latex
+    assert v._matrix_identities("method.qdd", right, __import__("numpy").random.default_rng(0)) == []
+
+
+def test_a_changed_cost_definition_is_named(report):
+    out, results = report
+    edit(md_path(out), r"\tfrac{1}{2}\,\ddot{q}^{\top} \ddot{q}", r"\ddot{q}^{\top} \ddot{q}",
+         within="solutions.joint.definition")
+    problems = md_problems(out, results)
+    assert problems and all(p.where.startswith("eq:solutions.joint.definition") for p in problems)
+    assert any("but the cost is 1.167" in p.message for p in problems), problems
+
+
+def test_a_changed_numeric_table_cell_is_named(report):
+    out, results = report
+    edit(md_path(out), "| | $-0.2357$ | $0.9428$ |", "| | $-0.2357$ | $0.9429$ |")
+    problems = md_problems(out, results)
+    assert [str(p) for p in problems] == [
+        "homework.md: tbl:qdd row A (joint), qdd_2 (numeric): expected $0.9428$, found '$0.9429$'"]
+
+
+def test_a_changed_norm_in_the_table_is_named(report):
+    out, results = report
+    edit(md_path(out), "| $3.193$ | $34.48$ |", "| $3.193$ | $34.47$ |")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where == "tbl:tau row A (joint), norm of tau (numeric)"
+
+
+def test_a_changed_exact_table_cell_is_named(report):
+    out, results = report
+    edit(md_path(out), r"| A (joint) | $- \frac{\sqrt{2}}{6 l}$ |", r"| A (joint) | $- \frac{\sqrt{3}}{6 l}$ |")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where == "tbl:qdd row A (joint), qdd_1 (exact)", problems
+    assert r"\frac{\sqrt{2}}{6 l}" in problems[0].message
+
+
+def test_a_missing_cost_row_is_named(report):
+    out, results = report
+    text = md_path(out).read_text(encoding="utf-8")
+    table = text.index("Table: Joint torques")
+    rows = re.findall(r"^\| B \(absolute\).*\n\| \|.*\n", text[:table], re.M)
+    md_path(out).write_text(text.replace(rows[-1], ""), encoding="utf-8")
+    problems = md_problems(out, results)
+    assert [p.message for p in problems] == ["the rows of cost 'absolute' are missing"], problems
+
+
+def test_a_changed_inline_number_is_named(report):
+    out, results = report
+    edit(md_path(out), r"$\lVert \tau \rVert = 34.48$", r"$\lVert \tau \rVert = 34.49$")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("line "), problems
+    assert "'joint'" in problems[0].message and "'34.48'" in problems[0].message
+
+
+def test_swapped_inline_entries_are_named(report):
+    out, results = report
+    edit(md_path(out), r"\begin{pmatrix} 31.1 \\ 14.54 \\ 3.193 \end{pmatrix}",
+         r"\begin{pmatrix} 14.54 \\ 31.1 \\ 3.193 \end{pmatrix}")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and "first difference at entry 1" in problems[0].message, problems
+
+
+def test_an_inline_number_of_another_cost_is_named(report):
+    out, results = report
+    # 1.541 is cost B's norm: a true value, but not of cost A whose paragraph this is
+    edit(md_path(out), r"$\lVert \ddot{q} \rVert = 1.528$,", r"$\lVert \ddot{q} \rVert = 1.541$,")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and "'joint'" in problems[0].message, problems
+
+
+def test_a_decimal_in_prose_must_be_some_result(report):
+    out, results = report
+    edit(md_path(out), r"$h \approx \varepsilon^{1/3}$", r"$h \approx 6.055e-6$")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and "6.055e-6 is not any value in the results" in problems[0].message
+
+
+def test_a_removed_id_is_named(report):
+    out, results = report
+    text = md_path(out).read_text(encoding="utf-8")
+    m = re.search(r"\[(\$\$\n[^$]*\n\$\$)\]\{#eq:method\.lambda\}", text)
+    md_path(out).write_text(text.replace(m.group(0), m.group(1)), encoding="utf-8")
+    problems = md_problems(out, results)
+    assert len(problems) == 1, problems
+    line = text[:m.start()].count("\n") + 1
+    assert problems[0].where == f"line {line}"
+    assert problems[0].message.startswith("display equation without an id")
+
+
+def test_an_unknown_id_is_named(report):
+    out, results = report
+    edit(md_path(out), "{#eq:model.at_state.M}", "{#eq:model.at_state.Mass}")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:model.at_state.Mass"), problems
+    assert "no computed quantity has the id 'model.at_state.Mass'" in problems[0].message
+
+
+def test_a_repeated_id_is_named(report):
+    out, results = report
+    edit(md_path(out), "{#eq:model.at_state.g}", "{#eq:model.at_state.M}")
+    problems = md_problems(out, results)
+    assert any("the id is used twice" in p.message for p in problems), problems
+
+
+def test_a_pdf_built_from_another_markdown_is_named(report):
+    out, results = report
+    edit(md_path(out), "Evaluated exactly at the state:", "Evaluated exactly at the pose:")
+    problems = v.verify(out, results)
+    assert {p.file for p in problems} == {"homework.pdf", "homework.html", "homework.tex"}, problems
+    pdf = next(p for p in problems if p.file == "homework.pdf")
+    assert pdf.where == "/Keywords" and "the PDF was built from another Markdown" in pdf.message
+    assert v.hashlib.sha256(md_path(out).read_bytes()).hexdigest() in pdf.message
+
+
+def test_the_tex_is_checked_on_its_own(report):
+    out, results = report
+    tex = out / "homework.tex"
+    text = tex.read_text(encoding="utf-8")
+    assert r"\begin{equation}\label{eq:solutions.torque.tau}" in text  # publish.lua's label
+    tex.write_text(text.replace(r"\left(99 g - 332\right)", r"\left(99 g + 332\right)"),
+                   encoding="utf-8")
+    problems = v.verify(out, results)
+    # the equation, and the table cell that shows the same entry
+    assert [(p.file, p.where.split(" (")[0]) for p in problems] == [
+        ("homework.tex", "eq:solutions.torque.tau"), ("homework.tex", "inline math")], problems
+    assert "entry (3)" in problems[0].message and "99 g + 332" in problems[0].message
+
+
+def test_the_tex_inline_math_follows_the_markdown(report):
+    out, results = report
+    tex = out / "homework.tex"
+    text = tex.read_text(encoding="utf-8")
+    assert text.count(r"\(H_{A} = 1.167\)") == 1
+    tex.write_text(text.replace(r"\(H_{A} = 1.167\)", r"\(H_{A} = 1.168\)"), encoding="utf-8")
+    problems = v.verify(out, results)
+    assert [(p.file, p.where) for p in problems] == [("homework.tex", "inline math")], problems
+    assert "'H_{A} = 1.167'" in problems[0].message and "'H_{A} = 1.168'" in problems[0].message
+
+
+def test_inline_math_with_an_id_is_checked_like_an_equation(report):
+    out, results = report
+    gravity = r"$\mathbf{g}_0 = \begin{pmatrix} 0 \\ - g \end{pmatrix}$"
+    edit(md_path(out), gravity, "[" + gravity + "]{#eq:robot.gravity}")
+    assert md_problems(out, results) == []
+    edit(md_path(out), r"\\ - g \end", r"\\ g \end")
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith("eq:robot.gravity (line ")
+    assert problems[0].message.startswith("entry (2): expected - g, found g")
+
+
+def test_decimals_stand_for_entries_too_long_to_print(report):
+    _, results = report
+    compare = v.Compare(v.Symbols(results))
+    entry = {"srepr": "Rational(1234567, 10000000000000)", "latex": "...", "value": 1.234567e-07,
+             "exact_displayed": False}
+    assert compare.entry(compare.symbols.parse("1.23457e-7"), entry) is None
+    assert compare.entry(compare.symbols.parse("1.23456e-7"), entry) == \
+        "expected 1.23457e-7, found 1.23456e-7"
+
+
+def test_main_exits_1_and_prints_one_line_per_problem(report, capsys):
+    out, results = report
+    assert v.main([str(out)]) == 0
+    edit(md_path(out), r"27 g - 1", r"28 g - 1", within="solutions.joint.tau")
+    assert v.main([str(out), "--results", str(out / "results.json")]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("homework.md: eq:solutions.joint.tau (line ") for line in lines)
+    assert all(line.startswith("homework.") for line in lines)
+
+
+def test_main_names_a_missing_results_file(tmp_path, capsys):
+    assert v.main([str(tmp_path)]) == 2
+    assert "results.json" in capsys.readouterr().err
+
+
+def test_split_top_ignores_separators_inside_groups():
+    assert v.split_top(r"h = C \dot{q} + g = \begin{pmatrix} a = b \end{pmatrix}", "=") == [
+        "h", r"C \dot{q} + g", r"\begin{pmatrix} a = b \end{pmatrix}"]
+    assert v.split_top(r"\left(a, \qquad b\right), \qquad c", r",\s*\\qquad") == [
+        r"\left(a, \qquad b\right)", "c"]
+
+
+def test_parser_names_follow_the_notation():
+    assert v._parser_name(r"\dot{q}_{1}") == "qdot_1"
+    assert v._parser_name(r"\ddot{q}_{12}") == "qddot_12"
+    assert v._parser_name("q_{3}") == "q_3"
+    assert v._parser_name(r"\lambda") == "lambda"

@@ -1,0 +1,107 @@
+"""The Chinese edition: it builds with the Noto CJK fonts, shows the same equations and numbers as
+the English one, and without the fonts fails by name, leaving the previous report as it was."""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from pypdf import PdfReader
+
+from derivations.notation import number
+from tests.conftest import ROOT
+
+HEADINGS = ("题目", "模型", "运动学", "动力学", "问题分析", "各代价函数下的解", "结果汇总",
+            "数值验证", "生成信息")
+# Words that stay in Latin letters in the Chinese prose: names, tools, file names.
+LATIN_OK = {"KKT", "Moore", "Penrose", "SLSQP", "scipy", "sympy", "pandoc", "typst", "sha"}
+
+
+def run_report(results: Path, out: Path, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "derivations", "report", str(results),
+                           "--out", str(out), "--edition", "zh"],
+                          cwd=ROOT, capture_output=True, text=True,
+                          env={**os.environ, **(env or {})})
+
+
+def pdf_text(path: Path) -> str:
+    text = "\n".join(page.extract_text() for page in PdfReader(path).pages)
+    return text.replace("\u2212", "-")
+
+
+def equation_ids(markdown: str) -> set[str]:
+    return set(re.findall(r"\$\$\]\{#eq:([^}\s]+)\}", markdown))
+
+
+@pytest.fixture(scope="module")
+def zh_report(homework_report):
+    """The zh edition built beside the en one, in the session's temporary report folder."""
+    done = run_report(homework_report / "results.json", homework_report)
+    assert done.returncode == 0, done.stderr
+    return homework_report
+
+
+def test_zh_outputs_exist(zh_report):
+    for name in ("homework.zh.md", "homework.zh.pdf", "homework.zh.html", "homework.zh.tex"):
+        assert (zh_report / name).stat().st_size > 1000, name
+    assert (zh_report / "homework.pdf").is_file()  # the en edition is still there
+
+
+def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(zh_report):
+    reader = PdfReader(zh_report / "homework.zh.pdf")
+    fonts = {str(f.get_object()["/BaseFont"]) for page in reader.pages
+             for f in (page["/Resources"].get("/Font") or {}).values()}
+    assert any("NotoSerifCJK" in f for f in fonts), fonts
+    text = pdf_text(zh_report / "homework.zh.pdf")
+    for heading in HEADINGS:
+        assert heading in text, heading
+    assert "各代价函数下的关节加速度" in text and "各代价函数下的关节力矩" in text
+    results = json.loads((zh_report / "results.json").read_text())
+    for cid, s in results["solutions"].items():
+        for key in ("qdd", "tau"):
+            for entry in s[key]:
+                assert number(entry["value"]) in text, (cid, key, entry["value"])
+
+
+def test_zh_markdown_has_the_same_equations_as_en(zh_report):
+    en = (zh_report / "homework.md").read_text(encoding="utf-8")
+    zh = (zh_report / "homework.zh.md").read_text(encoding="utf-8")
+    assert len(equation_ids(en)) > 20
+    assert equation_ids(zh) == equation_ids(en)
+    assert zh.count("[$$") == en.count("[$$")  # no display equation without an id
+    assert "\nlang: zh\n" in zh
+
+
+def test_zh_prose_is_chinese(zh_report):
+    """Outside math, code and the front matter, no English words are left in the zh Markdown."""
+    zh = (zh_report / "homework.zh.md").read_text(encoding="utf-8")
+    body = zh.split("\n---\n", 1)[1]
+    body = re.sub(r"\$\$.*?\$\$", " ", body, flags=re.S)
+    body = re.sub(r"\$[^$]*\$", " ", body)
+    body = re.sub(r"`[^`]*`", " ", body)
+    body = re.sub(r"\]\([^)]*\)\{[^}]*\}", "]", body)  # figure paths and attributes
+    body = re.sub(r"\{#[^}]*\}", " ", body)
+    body = re.sub(r"^Table:", " ", body, flags=re.M)  # pandoc's caption marker
+    words = set(re.findall(r"[A-Za-z]{3,}", body)) - LATIN_OK
+    assert not words, sorted(words)
+
+
+def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(zh_report, tmp_path):
+    out = tmp_path / "homework"
+    shutil.copytree(zh_report, out)
+    # Mark the previous outputs, so that rewriting one, even with the same bytes, shows.
+    for p in out.rglob("*"):
+        if p.is_file() and p.name != "results.json":
+            p.write_bytes(b"previous " + p.read_bytes())
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    no_fonts = tmp_path / "no-fonts"
+    no_fonts.mkdir()
+    done = run_report(out / "results.json", out, env={"REPORT_CJK_FONT_DIR": str(no_fonts)})
+    assert done.returncode != 0
+    assert "fonts-noto-cjk" in done.stderr and str(no_fonts) in done.stderr
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
