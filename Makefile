@@ -15,10 +15,12 @@ STEM := $(if $(filter en,$(EDITION)),$(NAME),$(NAME).$(EDITION))
 # A submission's claims beside the assignment, judged into results.json when present.
 CLAIMS ?= $(wildcard $(dir $(ASSIGNMENT))$(NAME)_claims.yaml)
 RANDOM_CASES ?= 200
-# Dates in outputs come from the last commit, so that rebuilds are byte-identical.
-export SOURCE_DATE_EPOCH ?= $(shell git log -1 --format=%ct 2>/dev/null || echo 0)
+# Dates in outputs come from the last commit that changed the code, so rebuilds are byte-identical.
+CODE_PATHS := derivations templates data pyproject.toml requirements.lock
+export SOURCE_DATE_EPOCH ?= $(or $(shell git log -1 --format=%ct -- $(CODE_PATHS) 2>/dev/null),0)
+JOBS ?= 2
 
-.PHONY: report results pdf html test bench clean setup
+.PHONY: report results pdf html test bench clean setup all-reports verify publish
 .DEFAULT_GOAL := report
 
 setup: $(STAMP)
@@ -46,6 +48,18 @@ $(OUT)/$(STEM).pdf: $(OUT)/results.json $(TEMPLATES) $(SOURCES)
 
 pdf html: $(OUT)/results.json
 	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE) --formats $@
+
+all-reports: $(STAMP)
+	$(PY) -m derivations.batch all-reports --jobs $(JOBS) $(if $(KEEP_GOING),--keep-going)
+
+# Every assignment rebuilt in a temporary folder: the committed report/<name>/ text files must
+# equal it, and every equation and table must check against the computation.
+verify: $(STAMP)
+	$(PY) -m derivations.batch verify --jobs $(JOBS)
+
+# Refresh the committed reports (commit the code first: outputs name its last commit).
+publish: $(STAMP)
+	$(PY) -m derivations.batch publish --jobs $(JOBS)
 
 test: $(STAMP)
 	$(PY) -m pytest
