@@ -20,7 +20,7 @@ CODE_PATHS := derivations templates data pyproject.toml requirements.lock
 export SOURCE_DATE_EPOCH ?= $(or $(shell git log -1 --format=%ct -- $(CODE_PATHS) 2>/dev/null),0)
 JOBS ?= 2
 
-.PHONY: report results pdf html test bench clean setup all-reports verify publish
+.PHONY: report results pdf html test bench clean setup all-reports verify publish check
 .DEFAULT_GOAL := report
 
 setup: $(STAMP)
@@ -49,6 +49,11 @@ $(OUT)/$(STEM).pdf: $(OUT)/results.json $(TEMPLATES) $(SOURCES)
 pdf html: $(OUT)/results.json
 	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE) --formats $@
 
+# Judge a submission's claims: make check CLAIMS=path/to/claims.yaml
+check: $(STAMP)
+	@test -n "$(CLAIMS)" || { echo "usage: make check CLAIMS=path/to/claims.yaml" >&2; exit 2; }
+	$(PY) -m derivations check $(CLAIMS)
+
 all-reports: $(STAMP)
 	$(PY) -m derivations.batch all-reports --jobs $(JOBS) $(if $(KEEP_GOING),--keep-going)
 
@@ -60,6 +65,11 @@ verify: $(STAMP)
 # Refresh the committed reports (commit the code first: outputs name its last commit).
 publish: $(STAMP)
 	$(PY) -m derivations.batch publish --jobs $(JOBS)
+
+.PHONY: new
+new: $(STAMP)  # make new NAME=<name>: data/<name>.yaml and templates/<name>/, to edit
+	@test "$(origin NAME)" = "command line" || { echo "usage: make new NAME=<name>" >&2; exit 2; }
+	$(PY) -m derivations new '$(NAME)'
 
 test: $(STAMP)
 	$(PY) -m pytest

@@ -32,3 +32,9 @@ editions:
       三根相同的均质连杆（长 l、质量 m）组成的平面机械臂在竖直平面内运动，受重力作用。机械臂在位姿 q
       处静止，末端需获得加速度 p̈。三个关节对应两个任务坐标，因此 q̈ 由代价函数的极小化来选取；关节力矩由
       τ = M(q) q̈ + C(q, q̇) q̇ + g(q) 给出。
+# A whole motion: the tip traces a circle five times, as an instant's rule is applied over time.
+trajectory:
+  path: {kind: circle, radius: 0.3, start_angle: 0, turns: 5}
+  law: {kind: constant_speed, ramp: 1}
+  duration: 10
+  dt: 0.01

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -19,6 +20,13 @@ def _results(args) -> int:
     start = time.perf_counter()
     d = derivation(load(args.assignment))
     print(f"derive  {time.perf_counter() - start:6.2f} s", flush=True)
+    from .solutions import NEAR_SINGULAR, condition_number
+    cond = condition_number(d.state, d.assignment.values)
+    if cond is not None and cond > NEAR_SINGULAR:
+        a = d.assignment
+        print(f"warning: {a.source}:{a.lines.get('state.q', '?')}: state.q: the pose is close to "
+              f"singular: cond(J) = {cond:.3g} > {NEAR_SINGULAR:g}; the solutions are exact, but "
+              f"small changes of p̈ change q̈ and τ a lot", file=sys.stderr)
     checks = None
     if args.random_cases >= 0:
         from .checks import require_passed, run_checks
@@ -36,10 +44,19 @@ def _results(args) -> int:
         claims = judge_json(args.claims, d)
         print(f"claims  {time.perf_counter() - start:6.2f} s  {len(claims)} claims judged",
               flush=True)
+    motion, series = None, None
+    if d.assignment.trajectory is not None and not args.no_motion:
+        from .trajectory import report_data
+        start = time.perf_counter()
+        motion, series = report_data(d.assignment, d.model)
+        print(f"motion  {time.perf_counter() - start:6.2f} s  {len(motion['summary'])} costs "
+              f"simulated", flush=True)
     out = Path(args.out)
+    if series is not None:
+        write_atomic(out / "trajectory.json", json.dumps(series) + "\n")
     write_atomic(out / "results.json",
                  dumps(to_json(d, code_version=code_version(), checks=checks, claims=claims,
-                               random_arms=max(args.random_cases, 0))))
+                               random_arms=max(args.random_cases, 0), trajectory=motion)))
     print(f"results          {out / 'results.json'}")
     return 0
 
@@ -69,6 +86,15 @@ def _name(args) -> int:
     return 0
 
 
+# --- `new`: scaffold an assignment (derivations.scaffold) ------------------------------------
+def _new(args) -> int:
+    from .scaffold import ROOT, new
+    for path in new(args.name, Path(args.root) if args.root else ROOT):
+        print(f"wrote            {path}")
+    return 0
+# --- end of `new` -----------------------------------------------------------------------------
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="derivations", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -78,6 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--random-cases", type=int, default=200, metavar="N",
                    help="random arms for the numeric checks (default 200; -1 skips the checks)")
     p.add_argument("--claims", help="a claims file to judge against the computation")
+    p.add_argument("--no-motion", action="store_true",
+                   help="skip the simulation of the assignment's trajectory")
     p.set_defaults(run=_results)
     p = sub.add_parser("report", help="render results.json to Markdown, PDF, HTML and LaTeX")
     p.add_argument("results", help="a results.json written by the results command")
@@ -93,6 +121,12 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("name", help="print the assignment's name (its output folder)")
     p.add_argument("assignment")
     p.set_defaults(run=_name)
+    # --- `new` ---
+    p = sub.add_parser("new", help="scaffold data/<name>.yaml and templates/<name>/")
+    p.add_argument("name", help="the new assignment's name: letters, digits, '_' and '-'")
+    p.add_argument("--root", help="the project folder to write into (default: this project)")
+    p.set_defaults(run=_new)
+    # --- end of `new` ---
     args = parser.parse_args(argv)
     try:
         return args.run(args)

@@ -14,15 +14,20 @@ import sympy as sp
 import yaml
 
 from .errors import InputError
-from .expressions import ACCEPTED, parse_expression
+from .expressions import ACCEPTED, check_number, parse_expression
 
 BUILTIN_COSTS = ("joint", "absolute", "inertia", "torque")
 TOP_KEYS = {"name", "title", "description", "editions", "parameters", "robot", "state", "task",
-            "costs"}
+            "costs", "trajectory"}
 EDITIONS = ("en", "zh")
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 SYMBOL_PATTERN = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 RESERVED = {"pi", "q", "qd", "qdd", "t", "E", "I"}
+MAX_BYTES = 256 * 1024  # an assignment or claims file; the homework's claims are 32 kB
+MAX_NODES = 100_000     # YAML values after aliases are expanded ("billion laughs")
+# Tags the safe loader resolves by itself; an explicit !!python/..., !!binary or !foo is refused.
+YAML_TAGS = {f"tag:yaml.org,2002:{t}" for t in
+             ("str", "int", "float", "bool", "null", "map", "seq", "timestamp", "merge", "value")}
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,7 @@ class Assignment:
     sha256: str
     lines: dict[str, int]  # key path -> line in the source
     editions: dict[str, dict[str, str]] = field(default_factory=dict)  # edition -> title, description
+    trajectory: dict | None = None  # a motion to simulate (validated by derivations.trajectory)
 
     @property
     def symbols(self) -> dict[str, sp.Symbol]:
@@ -107,6 +113,12 @@ class _Tree:
 
     def build(self, node: yaml.Node, path: str) -> Any:
         self.lines.setdefault(path, node.start_mark.line + 1)
+        self.nodes = getattr(self, "nodes", 0) + 1
+        if self.nodes > MAX_NODES:
+            raise self.error(path, node, f"the YAML holds more than {MAX_NODES} values "
+                             "(once its aliases *name are expanded)")
+        if node.tag not in YAML_TAGS:
+            raise self.error(path, node, f"YAML tag {node.tag!r} is not accepted (plain values only)")
         if isinstance(node, yaml.MappingNode):
             out: dict[str, Any] = {}
             for key_node, value_node in node.value:
@@ -144,6 +156,9 @@ class _Tree:
 def read_yaml(path: Path, source: str) -> tuple[Any, dict[str, int], str]:
     """The document's data, its key-path lines and the sha256 of its bytes."""
     try:
+        if path.stat().st_size > MAX_BYTES:
+            raise InputError(f"the file is {path.stat().st_size} bytes, more than {MAX_BYTES}",
+                             file=source)
         raw = path.read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read the file: {exc.strerror}", file=source) from None
@@ -157,8 +172,12 @@ def read_yaml(path: Path, source: str) -> tuple[Any, dict[str, int], str]:
         line = exc.problem_mark.line + 1 if exc.problem_mark else None
         raise InputError(f"YAML syntax error: {exc.problem}", file=source, line=line,
                          accepted="a YAML mapping") from None
+    except yaml.reader.ReaderError as exc:  # a control character such as a null byte
+        char = chr(exc.character) if isinstance(exc.character, int) else exc.character
+        raise InputError(f"character {char!r} is not allowed in YAML", file=source,
+                         line=text.count("\n", 0, exc.position) + 1) from None
     except yaml.YAMLError as exc:
-        raise InputError(f"YAML error: {exc}", file=source) from None
+        raise InputError("YAML error: " + " ".join(str(exc).split()), file=source) from None
     except RecursionError:
         raise InputError("YAML nests too deeply", file=source) from None
     if node is None:
@@ -177,6 +196,7 @@ class _Reader:
         self.source = source
         self.lines = lines
         self.symbols: dict[str, sp.Symbol] = {}
+        self.values: dict[sp.Symbol, sp.Expr] = {}
 
     def fail(self, key: str, message: str, accepted: str | None = None) -> InputError:
         line, up = self.lines.get(key), key
@@ -209,7 +229,12 @@ class _Reader:
 
     def expr(self, value: Any, key: str) -> sp.Expr:
         try:
-            return parse_expression(value, self.symbols)
+            expr = parse_expression(value, self.symbols)
+            if self.values and expr.free_symbols:  # (l+1)**64 is fine until l is 1e30
+                for sub in sp.postorder_traversal(expr.subs(self.values)):
+                    if sub.is_number:
+                        check_number(sub, "at the parameters' values, a part of it")
+            return expr
         except InputError as exc:
             raise self.fail(key, exc.message, exc.accepted) from None
 
@@ -270,6 +295,7 @@ def load(path: str | Path) -> Assignment:
 
     parameters = _parameters(r, top["parameters"])
     values = {p.symbol: p.value for p in parameters.values() if p.value is not None}
+    r.values = values
 
     robot_data = r.mapping(top["robot"], "robot", {"gravity", "links"}, {"gravity", "links"})
     links_data = robot_data["links"]
@@ -295,7 +321,8 @@ def load(path: str | Path) -> Assignment:
     costs = _costs(r, top.get("costs", list(BUILTIN_COSTS)), n, values)
     return Assignment(name=name, title=title, description=description, parameters=parameters,
                       robot=Robot(links=links, gravity=gravity), q=q, qd=qd, pdd=pdd, costs=costs,
-                      source=source, sha256=digest, lines=lines, editions=editions)
+                      source=source, sha256=digest, lines=lines, editions=editions,
+                      trajectory=top.get("trajectory"))
 
 
 def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:

@@ -54,6 +54,7 @@ class Settings:
     lagrange: Sequence[int] = tuple(range(2, 7))     # n for LagrangesMethod (12 s at n = 6)
     exact_links: int = 6        # links of the exact-parameter assignment
     random_cases: int = 200     # random arms in the verification
+    builds: bool = True         # the whole-build benchmarks (report, all assignments, motion)
     python: str = sys.executable
 
 
@@ -191,8 +192,8 @@ def bench_homework(settings: Settings) -> list[Row]:
                                text=True).stdout
     variants = [("`derivations results` (subprocess, defaults)", [])]
     if "--random-cases" in help_text:  # the command runs the checks: time derivation alone too
-        variants.append(("`derivations results --random-cases -1` (no checks)",
-                         ["--random-cases", "-1"]))
+        variants.append(("`derivations results --random-cases -1 --no-motion` (derivation "
+                         "and the four solutions only)", ["--random-cases", "-1", "--no-motion"]))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for what, extra in variants:
@@ -203,6 +204,64 @@ def bench_homework(settings: Settings) -> list[Row]:
             rows.append(Row(what, "homework (3 links, l, m, g)", seconds,
                             note=_stages(stdout), **limit(seconds, 2)))
     return rows
+
+
+@benchmark("Report", "Cold build of the homework report (results with the checks and the motion, "
+           "then figures, Markdown, PDF, HTML, LaTeX), a re-render after a template-only edit "
+           "(the report step alone), and every assignment in data/ with two jobs.")
+def bench_report(settings: Settings) -> list[Row]:
+    if not settings.builds:
+        return [Row("report builds", "skipped (builds=False)", 0.0)]
+    rows = []
+    env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "homework"
+        results = [settings.python, "-m", "derivations", "results", str(HOMEWORK), "--out",
+                   str(out), "--random-cases", str(settings.random_cases)]
+        report = [settings.python, "-m", "derivations", "report", str(out / "results.json"),
+                  "--out", str(out)]
+        start = time.perf_counter()
+        subprocess.run(results, cwd=ROOT, check=True, capture_output=True, env=env)
+        subprocess.run(report, cwd=ROOT, check=True, capture_output=True, env=env)
+        cold = time.perf_counter() - start
+        rows.append(Row("cold report (results + report, en)", "homework", cold, **limit(cold, 10)))
+        seconds, _ = best_of(lambda: subprocess.run(report, cwd=ROOT, check=True,
+                                                    capture_output=True, env=env), settings)
+        rows.append(Row("re-render after a template edit (report step)", "homework", seconds,
+                        **limit(seconds, 2)))
+        second = [settings.python, "-m", "derivations", "results", str(ROOT / "data" /
+                  "homework_moving.yaml"), "--out", str(Path(tmp) / "second"), "--random-cases",
+                  "-1"]
+        start = time.perf_counter()
+        subprocess.run(second, cwd=ROOT, check=True, capture_output=True, env=env)
+        subprocess.run(report[:4] + [str(Path(tmp) / "second" / "results.json"), "--out",
+                       str(Path(tmp) / "second")], cwd=ROOT, check=True, capture_output=True,
+                       env=env)
+        seconds = time.perf_counter() - start
+        rows.append(Row("second assignment, same arm (results without checks + report)",
+                        "homework_moving", seconds, **limit(seconds, 2)))
+        start = time.perf_counter()
+        subprocess.run([settings.python, "-m", "derivations.batch", "all-reports", "--jobs", "2",
+                        "--out", str(Path(tmp) / "all")], cwd=ROOT, check=True,
+                       capture_output=True, env=env)
+        seconds = time.perf_counter() - start
+        rows.append(Row("all assignments in data/, both editions, -j2", "data/*.yaml", seconds,
+                        **limit(seconds, 30)))
+    return rows
+
+
+@benchmark("Motion", "A 5 s motion of the homework arm at 1 ms output resolution, all four costs "
+           "(`trajectory.benchmark_homework`): lambdify once, then solve_ivp per cost.")
+def bench_motion(settings: Settings) -> list[Row]:
+    if not settings.builds:
+        return [Row("motion", "skipped (builds=False)", 0.0)]
+    from .trajectory import benchmark_homework
+    start = time.perf_counter()
+    info = benchmark_homework(duration=5.0, dt=1e-3)
+    seconds = time.perf_counter() - start
+    note = ", ".join(f"{k} {v:.2f} s" for k, v in info.items() if isinstance(v, float))[:200]
+    return [Row("5 s motion, 1 ms output, 4 costs", "homework arm, line", seconds,
+                note=note, **limit(seconds, 10))]
 
 
 # --- 2. M, C, g of n uniform links ------------------------------------------------------------

@@ -123,11 +123,42 @@ def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[
         "random_cases": results.get("check_sample", {}).get("random_arms", 0),
         "random_links": results.get("check_sample", {}).get("random_links", [2, 6]),
         "parameters_set_to_1": results.get("check_sample", {}).get("parameters_set_to_1", []),
+        "motion": _motion(results.get("trajectory"), costs),
         "claims": results.get("claims"),
         **_claims(results.get("claims")),
         "figures": figures,
         "provenance": provenance,
     }
+
+
+def _motion(data: dict | None, costs: list[dict]) -> dict[str, Any] | None:
+    """The simulated motion, per cost, with its numbers formatted for tables and prose."""
+    if not data:
+        return None
+    letters = {c["id"]: c["letter"] for c in costs}
+    rows = []
+    for cid, s in data["summary"].items():
+        rows.append({"id": cid, "letter": letters.get(cid, cid), "verdict": s["verdict"],
+                     "completed": s["completed"],
+                     "stopped": s["stopped"]["message"] if s["stopped"] else "",
+                     "stop_time": number(s["stopped"]["time"], 3) if s["stopped"] else "",
+                     "peak_speed": number(s["max_joint_speed"], 3),
+                     "peak_speed_time": number(s["max_joint_speed_time"], 3),
+                     "needed": number(s["task_joint_speed"], 3),
+                     "ratio": number(s["speed_ratio"], 3),
+                     "peak_torque": number(s["max_torque"], 3),
+                     "peak_torque_time": number(s["max_torque_time"], 3),
+                     "final_speed": number(s["final_joint_speed"], 2),
+                     "tracking": number(s["max_position_error"], 2),
+                     "acceleration_error": number(s["checks"]["acceleration_match"]["max_error"], 2),
+                     "energy_error": number(s["checks"]["energy_balance"]["relative_error"], 2),
+                     "checks_passed": all(k["passed"] for k in s["checks"].values())})
+    grows = [r for r in rows if r["verdict"] != "bounded"]
+    return {**data["motion"], "duration_text": number(data["motion"]["duration"], 3),
+            "rows": rows, "bounded": [r for r in rows if r["verdict"] == "bounded"],
+            "grows": grows, "worst": max(rows, key=lambda r: float(r["ratio"])) if rows else None,
+            "rule": data["verdict_rule"],
+            "checks_passed": all(r["checks_passed"] for r in rows)}
 
 
 def _claims(claims: list[dict] | None) -> dict[str, Any]:

@@ -6,6 +6,7 @@ known names, + - * / ** (or ^), parentheses and a fixed list of functions are tu
 from __future__ import annotations
 
 import ast
+import math
 from collections.abc import Mapping
 
 import sympy as sp
@@ -19,6 +20,7 @@ MAX_LENGTH = 400
 MAX_DEPTH = 40
 MAX_EXPONENT = 64
 MAX_BITS = 4096
+MAX_MAGNITUDE = 10**30  # of any number in an expression: physical data, not 1e400
 
 ACCEPTED = ("numbers (0.8, 4/5), parameter names, + - * / ** ^, parentheses, pi and "
             + ", ".join(sorted(FUNCTIONS)))
@@ -40,15 +42,19 @@ def parse_expression(text: str | int | float, symbols: Mapping[str, sp.Symbol]) 
     """
     if isinstance(text, bool):
         raise InputError(f"expected an expression, got {text!r}", accepted=ACCEPTED)
-    if isinstance(text, int):
-        return sp.Integer(text)
-    if isinstance(text, float):
-        return exact_number(repr(text))
+    if isinstance(text, (int, float)):  # YAML ints; floats only from Python callers
+        if isinstance(text, float) and not math.isfinite(text):
+            raise InputError(f"{text!r} is not a number", accepted=ACCEPTED)
+        return check_number(sp.Integer(text) if isinstance(text, int) else exact_number(repr(text)),
+                            repr(text) if abs(text) < 10**40 else "a huge number")
     if not isinstance(text, str):
         raise InputError(f"expected an expression, got {type(text).__name__}", accepted=ACCEPTED)
     source = text.strip()
     if not source:
         raise InputError("empty expression", accepted=ACCEPTED)
+    if not source.isascii():  # fullwidth digits and look-alike letters are not what they seem
+        bad = next(ch for ch in source if not ch.isascii())
+        raise InputError(f"character {bad!r} (U+{ord(bad):04X}) in {source!r}", accepted=ACCEPTED)
     if len(source) > MAX_LENGTH:
         raise InputError(f"expression is {len(source)} characters long, more than {MAX_LENGTH}",
                          accepted=ACCEPTED)
@@ -77,6 +83,15 @@ class _Converter:
         return InputError(f"{what} in {self.source!r} (at {segment!r})", accepted=ACCEPTED)
 
     def convert(self, node: ast.AST) -> sp.Expr:
+        value = self._convert(node)
+        if value.is_number:  # bottom-up, so exp(exp(exp(100))) stops at its first exp
+            try:
+                check_number(value, ast.get_source_segment(self.source, node) or self.source)
+            except InputError as exc:
+                raise self.fail(node, exc.message) from None
+        return value
+
+    def _convert(self, node: ast.AST) -> sp.Expr:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise self.fail(node, "only numbers are accepted as literals")
@@ -117,7 +132,7 @@ class _Converter:
         raise self.fail(node, f"{type(node).__name__} is not accepted")
 
     def power(self, node: ast.BinOp) -> sp.Expr:
-        exponent = self.convert(node.right)
+        exponent = self._convert(node.right)  # checked below, with the clearer message
         if not exponent.is_Rational:
             raise self.fail(node, "exponents must be rational numbers")
         if abs(exponent.p) > MAX_EXPONENT or exponent.q > MAX_EXPONENT:
@@ -129,4 +144,26 @@ class _Converter:
             bits = max(abs(base.p).bit_length(), base.q.bit_length()) * abs(exponent)
             if bits > MAX_BITS:
                 raise self.fail(node, f"the power has more than {MAX_BITS} bits")
-        return base ** exponent
+        power = base ** exponent
+        if any(abs(p.exp) > MAX_EXPONENT for p in power.atoms(sp.Pow) if p.exp.is_Rational):
+            raise self.fail(node, f"the combined exponent is larger than {MAX_EXPONENT}")
+        return power
+
+
+def check_number(value: sp.Expr, text: str) -> sp.Expr:
+    """`value` if it is a real, finite number of magnitude at most MAX_MAGNITUDE, else InputError.
+
+    Larger numbers are refused before sympy or a float can choke on them: deciding the sign of
+    exp(exp(exp(100))) does not finish, and 1e400 overflows every numeric check and figure.
+    """
+    if value.is_Rational:
+        size = abs(value)
+    else:
+        approx = value.evalf(15)
+        if not (approx.is_real and approx.is_finite) or approx.has(sp.I, sp.zoo, sp.nan):
+            raise InputError(f"{text} is not a finite real number ({value})", accepted=ACCEPTED)
+        size = abs(approx)
+    if size > MAX_MAGNITUDE:
+        bits = f", {int(size).bit_length()} bits" if value.is_Rational else ""
+        raise InputError(f"{text} is larger than 1e30 in magnitude{bits}", accepted=ACCEPTED)
+    return value

@@ -69,6 +69,7 @@ MAX_LENGTH = 10_000      # characters of input
 MAX_DEPTH = 100          # nested groups, fractions, roots, functions, matrices, exponents
 MAX_EXPONENT = 1000      # |numeric exponent| and root index
 MAX_POWER_BITS = 100_000  # estimated size of an exact numeric power, in bits
+MAX_DIGITS = 100         # digits of one number literal
 
 DEFAULT_FUNCTIONS: Mapping[str, Callable[[sp.Expr], sp.Expr]] = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan,
@@ -112,7 +113,7 @@ class _Tok:
     value: object = None
 
 
-_NUM = re.compile(r"\d+(?:\.\d+)?|\.\d+")
+_NUM = re.compile(r"[0-9]+(?:\.[0-9]+)?|\.[0-9]+")  # ASCII digits only: "²" is no number
 _CMD = re.compile(r"\\([A-Za-z]+)")
 _SIGN_GROUP = re.compile(r"\{\s*([+-])\s*\}")
 _ENV = re.compile(r"\\(begin|end)\s*\{\s*([A-Za-z]+\*?)\s*\}")
@@ -259,8 +260,11 @@ def _tokenize(text: str, matrix_mode: bool = False) -> list[_Tok]:
         elif c == "=":
             toks.append(_Tok("EQ", c, i))
             i += 1
-        elif c.isdigit() or (c == "." and text[i + 1:i + 2].isdigit()):
+        elif "0" <= c <= "9" or (c == "." and "0" <= text[i + 1:i + 2] <= "9"):
             num = _NUM.match(text, i)
+            if len(num.group(0)) > MAX_DIGITS:
+                raise LatexError(f"a number of {len(num.group(0))} digits at {_quote(text, i)}; "
+                                 f"accepted: at most {MAX_DIGITS} digits", i)
             toks.append(_Tok("NUM", num.group(0), i))
             i = num.end()
         elif "a" <= c <= "z" or "A" <= c <= "Z":
@@ -1202,6 +1206,9 @@ def matrix_symbol_name(text: str) -> str:
     >>> matrix_symbol_name(r"\\ddot{q}_a"), matrix_symbol_name("W")
     ('qddot_a', 'W')
     """
+    if len(text) > MAX_LENGTH:
+        raise LatexError(f"input of {len(text)} characters is too long; accepted: at most {MAX_LENGTH}",
+                         MAX_LENGTH)
     parser = _MatrixParser(text, {})
     name = parser.symbol_name()
     if name is None or parser.peek().kind != "EOF":

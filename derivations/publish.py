@@ -407,7 +407,10 @@ def markdown_to_latex(markdown_path: Path, meta: dict[str, str], edition: str) -
 def latex_to_pdf(tex: str, figures: dict[str, bytes], timestamp: int) -> bytes:
     """Run xelatex (until the table of contents settles, at most 3 times) on the .tex."""
     exe = find_xelatex()
-    env = {**os.environ, "SOURCE_DATE_EPOCH": str(timestamp), "FORCE_SOURCE_DATE": "1"}
+    # No shell escape, and no reading outside the build folder (\input{/etc/passwd} in a raw
+    # block would otherwise print the file into the PDF): kpathsea's "paranoid" openin_any.
+    env = {**os.environ, "SOURCE_DATE_EPOCH": str(timestamp), "FORCE_SOURCE_DATE": "1",
+           "openin_any": "p", "openout_any": "p"}
     # A fixed folder name: xdvipdfmx hashes the file names into the PDF's /ID.
     with tempfile.TemporaryDirectory(prefix="publish-xelatex-") as tmp:
         work = Path(tmp, "build")
@@ -418,8 +421,9 @@ def latex_to_pdf(tex: str, figures: dict[str, bytes], timestamp: int) -> bytes:
         (work / "report.tex").write_text(tex, encoding="utf-8")
         previous = None
         for _ in range(3):
-            proc = subprocess.run([str(exe), "-interaction=nonstopmode", "-halt-on-error",
-                                   "report.tex"], cwd=work, capture_output=True, env=env)
+            proc = subprocess.run([str(exe), "-no-shell-escape", "-interaction=nonstopmode",
+                                   "-halt-on-error", "report.tex"], cwd=work, capture_output=True,
+                                  env=env)
             if proc.returncode != 0:
                 log = proc.stdout.decode("utf-8", "replace")
                 errors = [ln for ln in log.splitlines() if ln.startswith("!")] or log[-3000:]

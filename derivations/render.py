@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+from jinja2 import nodes
 from jinja2.sandbox import SandboxedEnvironment
 
 from .errors import InputError
@@ -35,7 +36,7 @@ def environment(name: str, edition: str, root: Path = TEMPLATES) -> SandboxedEnv
     if not edition_dir.is_dir():
         raise InputError(f"no templates for edition {edition!r} in {root}",
                          accepted=", ".join(EDITIONS))
-    override = root / name / edition if (root / name / edition).is_dir() else root / name
+    override = override_folder(name, edition, root)
     search = [str(d) for d in (override, edition_dir) if d.is_dir()]
     if override == edition_dir:
         search = [str(edition_dir)]
@@ -57,6 +58,7 @@ def render(context: dict[str, Any], *, name: str, edition: str = "en",
            root: Path = TEMPLATES) -> str:
     env = environment(name, edition, root)
     try:
+        check_blocks(env, name, edition, root)
         return env.get_template(ENTRY).render(**context)
     except jinja2.TemplateSyntaxError as exc:
         raise TemplateError(exc.message or "syntax error", file=_where(exc.filename, root),
@@ -71,6 +73,72 @@ def render(context: dict[str, Any], *, name: str, edition: str = "en",
     except jinja2.TemplateError as exc:
         file, line = _template_frame(exc, root)
         raise TemplateError(str(exc), file=file, line=line) from None
+    except InputError:
+        raise
+    except (ArithmeticError, LookupError, TypeError, ValueError) as exc:  # range(10**9), 1/0
+        file, line = _template_frame(exc, root)
+        if file is None:
+            raise
+        raise TemplateError(f"{type(exc).__name__}: {exc}", file=file, line=line) from None
+
+
+def override_folder(name: str, edition: str, root: Path = TEMPLATES) -> Path:
+    """The assignment's own templates: templates/<name>/<edition>/ if it exists, else
+    templates/<name>/."""
+    return root / name / edition if (root / name / edition).is_dir() else root / name
+
+
+def check_blocks(env: jinja2.Environment, name: str, edition: str, root: Path = TEMPLATES) -> None:
+    """Every override that extends a template may only fill blocks its parent has: jinja would
+    silently drop any other, so a misspelt block name would change nothing without a word."""
+    folder = override_folder(name, edition, root)
+    if not folder.is_dir() or folder == root / edition:
+        return
+    for path in sorted(folder.rglob("*.j2")):
+        relative = path.relative_to(folder)
+        if folder == root / name and relative.parts[0] in EDITIONS and len(relative.parts) > 1:
+            continue  # another edition's overrides
+        source = path.read_text(encoding="utf-8")
+        tree = env.parse(source, relative.as_posix(), str(path))
+        for extends in tree.find_all(nodes.Extends):
+            if not isinstance(extends.template, nodes.Const):
+                continue
+            parent = extends.template.value
+            try:
+                accepted = _all_blocks(env, parent)
+            except jinja2.TemplateNotFound:
+                raise TemplateError(f"extends {parent!r}, which does not exist",
+                                    file=_where(str(path), root), line=extends.lineno,
+                                    accepted=f"\"base/<file>\" for a file of templates/{edition}/"
+                                    ) from None
+            for block in _own_blocks(tree):
+                if block.name not in accepted:
+                    raise TemplateError(
+                        f"block {block.name!r} is not a block of {parent!r}, so it would never "
+                        "be shown", file=_where(str(path), root), line=block.lineno,
+                        accepted=", ".join(sorted(accepted)))
+
+
+def _own_blocks(node: nodes.Node) -> list[nodes.Block]:
+    """The blocks a template defines outside any other block (the ones that override)."""
+    found = []
+    for child in node.iter_child_nodes():
+        if isinstance(child, nodes.Block):
+            found.append(child)
+        else:
+            found.extend(_own_blocks(child))
+    return found
+
+
+def _all_blocks(env: jinja2.Environment, name: str, seen: frozenset = frozenset()) -> set[str]:
+    """Every block a child of `name` may fill: its own, nested ones, and its ancestors'."""
+    source, filename, _ = env.loader.get_source(env, name)
+    tree = env.parse(source, name, filename)
+    names = {b.name for b in tree.find_all(nodes.Block)}
+    for extends in tree.find_all(nodes.Extends):
+        if isinstance(extends.template, nodes.Const) and extends.template.value not in seen:
+            names |= _all_blocks(env, extends.template.value, seen | {name})
+    return names
 
 
 def _where(filename: str | None, root: Path) -> str | None:

@@ -17,7 +17,7 @@ from typing import Any
 from . import context as _context
 from . import figures, publish
 from .errors import InputError
-from .files import replace_dir
+from .files import remove_stale, replace_dir
 from .render import render
 
 FORMATS = ("pdf", "html", "tex")
@@ -41,7 +41,8 @@ def provenance(results: dict[str, Any]) -> dict[str, str]:
             "sympy": v["sympy"], "pandoc": v["pandoc"], "typst": v["typst"]}
 
 
-def draw_figures(results: dict[str, Any], folder: Path) -> dict[str, str]:
+def draw_figures(results: dict[str, Any], folder: Path, results_dir: Path | None = None
+                 ) -> dict[str, str]:
     """The arm and the bars, as SVG; a placeholder where parameters have no values."""
     folder.mkdir(parents=True, exist_ok=True)
     out: dict[str, str] = {}
@@ -67,7 +68,37 @@ def draw_figures(results: dict[str, Any], folder: Path) -> dict[str, str]:
             figures.bars_figure([f"{symbol}{i}" for i in range(1, n + 1)], series, path,
                                 ylabel=f"{symbol} ({unit})")
         out[key] = f"figures/{key}.svg"
+    series_path = results_dir / "trajectory.json" if results_dir else None
+    if results.get("trajectory") and series_path:
+        try:
+            series = json.loads(series_path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise InputError(f"cannot read the simulated motion: {exc}", file=str(series_path),
+                             accepted="the trajectory.json that `results` writes beside "
+                                      "results.json (run `make results` again)") from None
+        out |= draw_motion(series, folder)
     return out
+
+
+def draw_motion(data: dict[str, Any], folder: Path) -> dict[str, str]:
+    """The simulated motion of every cost: joint speeds, ‖τ‖, tracking error, poses."""
+    from . import trajectory_figures as tf
+    series = data["series"]
+    stops = {c: s["stop"] for c, s in series.items()}
+    files = {
+        "motion_qd": tf.joint_velocity_figure({c: (s["t"], s["qd"]) for c, s in series.items()},
+                                              folder / "motion-qd.svg", stops=stops,
+                                              duration=data["duration"]),
+        "motion_tau": tf.torque_norm_figure({c: (s["t"], s["tau_norm"]) for c, s in series.items()},
+                                            folder / "motion-tau.svg", stops=stops,
+                                            duration=data["duration"]),
+        "motion_error": tf.tracking_error_figure(
+            {c: (s["t"], s["position_error"]) for c, s in series.items()},
+            folder / "motion-error.svg", stops=stops, duration=data["duration"]),
+        "motion_poses": tf.arm_strip_figure({c: s["poses"] for c, s in series.items()},
+                                            data["path"], folder / "motion-poses.svg"),
+    }
+    return {k: f"figures/{Path(p).name}" for k, p in files.items()}
 
 
 def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str = "typst",
@@ -82,10 +113,13 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
     name = results["name"]
     stem = name if edition == "en" else f"{name}.{edition}"
     out_dir.mkdir(parents=True, exist_ok=True)
+    if edition == "zh" and "pdf" in formats and engine == "typst":
+        publish.find_cjk_fonts()  # a missing font stops the build before anything is drawn
+    remove_stale(out_dir.parent, f".{stem}.build-")
     staging = Path(tempfile.mkdtemp(prefix=f".{stem}.build-", dir=out_dir.parent))
     try:
         t = time.perf_counter()
-        figs = draw_figures(results, staging / "figures")
+        figs = draw_figures(results, staging / "figures", results_path.parent)
         log(f"figures {time.perf_counter() - t:6.2f} s")
         t = time.perf_counter()
         prov = provenance(results)

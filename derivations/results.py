@@ -12,7 +12,7 @@ import sympy as sp
 from .assignment import Assignment
 from .model import Model, State
 from .notation import latex
-from .solutions import Solution, too_large
+from .solutions import Solution, condition_number, too_large
 
 
 @dataclass(frozen=True)
@@ -76,7 +76,8 @@ def norms(s: Solution, values: dict) -> dict[str, float | None]:
 
 
 def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None,
-            claims: list | None = None, random_arms: int = 0) -> dict[str, Any]:
+            claims: list | None = None, random_arms: int = 0,
+            trajectory: dict | None = None) -> dict[str, Any]:
     a, values = d.assignment, d.values
     no_values: dict = {}
     general = {k: matrix(getattr(d.model, k), no_values)
@@ -113,7 +114,8 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
         "geometry": geometry(d),
         "state": {"q": vector(sp.Matrix(a.q), {}), "qd": vector(sp.Matrix(a.qd), {}),
                   "pdd": vector(sp.Matrix(a.pdd), values)},
-        "model": {"general": general, "at_state": at_state},
+        "model": {"general": general, "at_state": at_state,
+                  "condition_number": condition_number(d.state, values)},
         "solutions": solutions,
     }
     if checks is not None:
@@ -124,6 +126,8 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
                                                        if v is None]}
     if claims is not None:
         out["claims"] = claims
+    if trajectory is not None:
+        out["trajectory"] = trajectory
     return out
 
 

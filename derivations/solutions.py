@@ -70,6 +70,19 @@ def check_regular(state: State, assignment: Assignment) -> None:
             f"unique. No solution is defined", accepted="a pose where J(q) has full row rank")
 
 
+NEAR_SINGULAR = 1e3  # cond(J) past which a pose is called close to singular
+
+
+def condition_number(state: State, values: dict) -> float | None:
+    """cond(J) = σ_max/σ_min at the parameter values (None while parameters are symbolic)."""
+    import numpy as np
+    J = state.J.xreplace(values)
+    if J.free_symbols:
+        return None
+    s = np.linalg.svd(np.array(J.evalf(), dtype=float), compute_uv=False)
+    return float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
+
+
 def solve(cost: Cost, state: State, b: sp.Matrix) -> Solution:
     return solve_many([cost], state, b)[0]
 

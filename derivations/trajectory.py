@@ -900,3 +900,43 @@ def benchmark_homework(duration: float = 5.0, dt: float = 1e-3, *, assignment: A
             "per_cost_seconds": {c: m.seconds for c, m in motions.items()},
             "evaluations": {c: m.solver["nfev"] for c, m in motions.items()},
             "samples": {c: len(m.t) for c, m in motions.items()}}
+
+
+# --- for the report ---------------------------------------------------------------------------
+
+def report_data(assignment: Assignment, model: Model, samples: int = 400) -> tuple[dict, dict]:
+    """Simulate the assignment's trajectory: (summary for results.json, thinned series for the
+    figures). Raises InputError for bad input, naming the file and the line."""
+    dynamics = ArmDynamics(model, assignment.robot, assignment.values)
+    try:
+        trajectory = trajectory_from_dict(assignment.trajectory, start=start_point(assignment, dynamics),
+                                          costs=[c.id for c in assignment.costs],
+                                          symbols=assignment.symbols, values=assignment.values)
+        motions = simulate_all(assignment, trajectory, dynamics=dynamics)
+    except TrajectoryError as exc:
+        raise exc.as_input_error(assignment.source, assignment.lines) from None
+    path = trajectory.path
+    described = {"kind": type(path).__name__.lower(), "law": trajectory.law.kind,
+                 "description": path.describe(),
+                 "duration": trajectory.duration, "dt": trajectory.dt,
+                 "integrator": {"method": trajectory.integrator.method,
+                                "rtol": trajectory.integrator.rtol,
+                                "atol": trajectory.integrator.atol},
+                 "feedback": trajectory.feedback is not None}
+    if isinstance(path, Line):
+        described |= {"start": list(path.start), "end": list(path.end),
+                      "length": float(np.hypot(*np.subtract(path.end, path.start)))}
+    else:
+        described |= {"centre": list(path.centre), "radius": path.radius, "turns": path.turns}
+    summaries = {cid: summary(m, trajectory) for cid, m in motions.items()}
+    series = {}
+    for cid, m in motions.items():
+        idx = np.unique(np.linspace(0, len(m.t) - 1, min(samples, len(m.t))).round().astype(int))
+        series[cid] = {"t": m.t[idx].tolist(), "qd": m.qd[idx].tolist(),
+                       "tau_norm": m.tau_norm[idx].tolist(),
+                       "position_error": m.position_error[idx].tolist(),
+                       "stop": None if m.stop is None else m.stop.time,
+                       "poses": arm_poses(dynamics, m).tolist()}
+    reference = np.array([trajectory.reference(t)[0] for t in np.linspace(0, trajectory.duration, 200)])
+    return ({"motion": described, "summary": summaries, "verdict_rule": VERDICT_RULE},
+            {"series": series, "path": reference.tolist(), "duration": trajectory.duration})

@@ -9,7 +9,8 @@ import sympy as sp
 
 from derivations import bench
 
-TINY = bench.Settings(repeats=1, chains=(2, 3), lagrange=(2,), exact_links=2, random_cases=0)
+TINY = bench.Settings(repeats=1, chains=(2, 3), lagrange=(2,), exact_links=2, random_cases=0,
+                      builds=False)
 
 
 @pytest.fixture(scope="module")
@@ -51,17 +52,17 @@ def test_one_table_per_benchmark_with_positive_seconds(written):
         assert body, f"{heading}: no rows"
         for what, case, seconds, target, met, _note in body:
             assert what and case, heading
-            assert float(seconds) > 0, (heading, what, case)
+            assert float(seconds) > 0 or case.startswith("skipped"), (heading, what, case)
             assert met in (("yes", "no") if target else ("",)), (heading, what, target, met)
 
 
 def test_sizes_follow_the_settings(written):
     found = tables(written[0])
-    derive = next(rows for h, rows in found.items() if h.startswith("2."))
+    derive = next(rows for h, rows in found.items() if "Model derivation" in h)
     sizes = [r[1] for r in derive[2:] if r[0].startswith("`derive`")]
     assert sizes == ["2", "3"]
     assert any(r[0].startswith("LagrangesMethod") and r[1] == "2" for r in derive[2:])
-    exact = next(rows for h, rows in found.items() if h.startswith("3."))
+    exact = next(rows for h, rows in found.items() if "Exact solutions" in h)
     assert exact[2][1].startswith("2 links")
 
 

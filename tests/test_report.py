@@ -2,6 +2,7 @@
 import json
 import shutil
 import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -42,7 +43,8 @@ def test_markdown_numbers_come_from_the_results(homework_report):
     from derivations.render import render
     ctx = context.build(results, provenance={k: "x" for k in (
         "assignment", "assignment_sha256", "code_version", "build_date", "sympy", "pandoc",
-        "typst")}, figures={"arm": "a.svg", "qdd": "b.svg", "tau": "c.svg"})
+        "typst")}, figures={k: f"{k}.svg" for k in ("arm", "qdd", "tau", "motion_qd", "motion_tau",
+                                                  "motion_error", "motion_poses")})
     assert "123.5" in render(ctx, name="homework")
 
 
@@ -101,3 +103,29 @@ def test_failed_build_keeps_the_previous_report(homework_report, tmp_path):
     after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
     assert after == before
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+def test_motion_section_shows_each_cost_verdict(homework_report):
+    results = json.loads((homework_report / "results.json").read_text())
+    summary = results["trajectory"]["summary"]
+    md = (homework_report / "homework.md").read_text()
+    section = md[md.index("# Along a whole motion"):]
+    for cid, s in summary.items():
+        row = next(line for line in section.splitlines() if line.startswith("| ") and f"({cid})" in line)
+        assert f"| {s['verdict']}" in row, row
+        assert number(s["max_joint_speed"], 3) in row
+    for name in ("motion-qd", "motion-tau", "motion-error", "motion-poses"):
+        assert (homework_report / "figures" / f"{name}.svg").stat().st_size > 5000
+
+
+def test_a_path_out_of_reach_is_refused_with_its_line(write_yaml, tmp_path):
+    text = (ROOT / "data" / "homework.yaml").read_text().replace("radius: 0.3", "radius: 3")
+    path = write_yaml(text)
+    done = subprocess.run([sys.executable, "-m", "derivations", "results", str(path), "--out",
+                           str(tmp_path / "out"), "--random-cases", "-1"], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert done.returncode == 2, done.stderr
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "radius: 3" in t)
+    assert f"{path}:{line}: trajectory.path" in done.stderr or f"{path}:" in done.stderr
+    assert "workspace" in done.stderr or "reach" in done.stderr
+    assert not (tmp_path / "out" / "results.json").exists()

@@ -17,7 +17,8 @@ from tests.conftest import ROOT
 HEADINGS = ("题目", "模型", "运动学", "动力学", "问题分析", "各代价函数下的解", "结果汇总",
             "数值验证", "生成信息")
 # Words that stay in Latin letters in the Chinese prose: names, tools, file names.
-LATIN_OK = {"KKT", "Moore", "Penrose", "SLSQP", "scipy", "sympy", "pandoc", "typst", "sha"}
+LATIN_OK = {"KKT", "Moore", "Penrose", "SLSQP", "scipy", "sympy", "pandoc", "typst", "sha",
+            "Hollerbach", "Suh", "rad"}  # names, units
 
 
 def run_report(results: Path, out: Path, env: dict | None = None) -> subprocess.CompletedProcess:

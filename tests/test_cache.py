@@ -1,0 +1,180 @@
+"""The derivation cache: hits for the same arm, new keys for new inputs, and never a crash."""
+import json
+
+import pytest
+import sympy as sp
+
+from derivations import cache, model
+from derivations.assignment import Link, Robot, load
+from derivations.derive import derivation
+from derivations.notation import latex
+from tests.conftest import HOMEWORK, ROOT
+
+l, m, g = sp.symbols("l m g", positive=True)
+
+
+def arm(mass=m) -> Robot:
+    return Robot(links=(Link(l, mass, l / 2, mass * l**2 / 12),) * 3, gravity=(0, -g))
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    monkeypatch.setattr(cache, "DIRECTORY", tmp_path / "derivations")
+    monkeypatch.delenv(cache.ENV_BYPASS, raising=False)
+    return tmp_path / "derivations"
+
+
+@pytest.fixture
+def derive_calls(monkeypatch):
+    """Count the derivations actually run."""
+    calls = []
+    real = model.derive
+
+    def counting(robot, **kwargs):
+        calls.append(robot)
+        return real(robot, **kwargs)
+    monkeypatch.setattr(model, "derive", counting)
+    return calls
+
+
+def no_derive(monkeypatch):
+    def fail(robot, **kwargs):
+        raise AssertionError("derive() was called: the cache missed")
+    monkeypatch.setattr(model, "derive", fail)
+
+
+def test_second_derivation_of_the_same_arm_is_read_from_the_cache(folder, monkeypatch):
+    first = cache.model(arm())
+    entry = cache.path(cache.key(arm()))
+    assert entry.parent == folder and entry.is_file()
+    no_derive(monkeypatch)
+    assert cache.model(arm()) == first
+
+
+def test_an_assignment_with_the_same_arm_does_not_re_derive(folder, monkeypatch):
+    """homework_moving has the homework's arm (its last link's com and inertia spelt out)."""
+    d = derivation(load(HOMEWORK))
+    no_derive(monkeypatch)
+    moving = derivation(load(ROOT / "data" / "homework_moving.yaml"))
+    assert moving.model == d.model
+    assert len(list(folder.glob("*.json"))) == 1
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "data").glob("*.yaml")), ids=lambda p: p.stem)
+def test_a_cached_model_is_the_derived_one_exactly(folder, path):
+    if path.stem.endswith("_claims"):
+        pytest.skip("a claims file, not an assignment")
+    robot = load(path).robot
+    derived = model.derive(robot)
+    cache.model(robot)
+    read = cache.load_model(cache.path(cache.key(robot)).read_text(), cache.key(robot))
+    assert read == derived
+    for name in ("p", "J", "Jdot_qd", "M", "C", "g"):  # the same tree, so the same printing
+        assert latex(getattr(read, name)) == latex(getattr(derived, name)), name
+
+
+def test_a_different_mass_is_a_new_key_and_a_new_derivation(folder, derive_calls):
+    cache.model(arm())
+    heavier = arm(mass=2 * m)
+    assert cache.key(heavier) != cache.key(arm())
+    M = cache.model(heavier).M
+    assert len(derive_calls) == 2 and M == model.derive(heavier).M
+    assert len(list(folder.glob("*.json"))) == 2
+
+
+def test_the_key_covers_assumptions_and_code(monkeypatch):
+    real_l = sp.Symbol("l", real=True)
+    other = Robot(links=(Link(real_l, m, real_l / 2, m * real_l**2 / 12),) * 3, gravity=(0, -g))
+    assert cache.key(other) != cache.key(arm())
+    assert cache.key(Robot(arm().links, (0, -2 * g))) != cache.key(arm())
+    before = cache.key(arm())
+    monkeypatch.setattr(cache, "code_version", lambda: "another version of model.py")
+    assert cache.key(arm()) != before
+
+
+def test_the_code_version_reads_every_model_source(monkeypatch, tmp_path):
+    names = set(cache.CODE)
+    assert {"model.py", "kinematics.py", "dynamics.py", "trig.py", "assignment.py"} <= names
+    cache.code_version.cache_clear()
+    try:
+        before = cache.code_version()
+        monkeypatch.setattr(cache, "CODE", tuple(sorted(names - {"trig.py"})))
+        cache.code_version.cache_clear()
+        assert cache.code_version() != before
+    finally:
+        cache.code_version.cache_clear()
+
+
+@pytest.mark.parametrize("garbage", ["", "not json {", json.dumps({"format": 1}),
+                                     "\x00\xff binary"])
+def test_a_garbled_entry_is_re_derived_and_rewritten(folder, derive_calls, garbage):
+    first = cache.model(arm())
+    entry = cache.path(cache.key(arm()))
+    entry.write_text(garbage, encoding="latin-1")
+    assert cache.model(arm()) == first
+    assert len(derive_calls) == 2
+    cache.load_model(entry.read_text(), cache.key(arm()))  # whole again
+
+
+def test_a_wrong_shape_in_an_entry_is_re_derived(folder, derive_calls):
+    cache.model(arm())
+    entry = cache.path(cache.key(arm()))
+    data = json.loads(entry.read_text())
+    data["fields"]["M"] = "ImmutableDenseMatrix([[Integer(1)]])"
+    entry.write_text(json.dumps(data))
+    assert cache.model(arm()).M.shape == (3, 3)
+    assert len(derive_calls) == 2
+
+
+@pytest.mark.parametrize("text", [
+    "__import__('os').system('echo owned')",
+    "eval('1')",
+    "Function('f')(Symbol('x'))",
+    "Float('0.5', precision=53)",
+    "sympy.Add(Integer(1), Integer(2))",
+    "Symbol('x', evil=True)",
+    "Symbol('x', positive='yes')",
+    "(lambda: 1)()",
+    "Integer(1) + Integer(2)",
+    "ImmutableDenseMatrix([[Integer(1)], [Integer(1), Integer(2)]])",
+    "Rational(1, 0)",
+])
+def test_the_reader_accepts_only_whitelisted_constructors(text):
+    with pytest.raises(cache.CacheError):
+        cache.loads(text)
+
+
+def test_an_entry_with_a_foreign_call_is_never_evaluated(folder, derive_calls, tmp_path):
+    cache.model(arm())
+    entry = cache.path(cache.key(arm()))
+    marker = tmp_path / "owned"
+    data = json.loads(entry.read_text())
+    data["fields"]["g"] = f"__import__('pathlib').Path({str(marker)!r}).touch()"
+    entry.write_text(json.dumps(data))
+    assert cache.model(arm()).g.shape == (3, 1)
+    assert not marker.exists() and len(derive_calls) == 2
+
+
+def test_the_reader_reads_what_the_writer_writes():
+    x = sp.Symbol("x", positive=True)
+    for e in (sp.Rational(-3, 7) * sp.cos(x) + sp.sqrt(2) * x**2, sp.pi / 4 - sp.E,
+              sp.atan(x) * sp.exp(x) * sp.log(x) + sp.tan(x) + sp.asin(x) - sp.acos(x),
+              sp.Matrix([[1, x], [sp.sin(x), 0]])):
+        assert cache.loads(cache.dumps(e)) == (sp.ImmutableMatrix(e) if e.is_Matrix else e)
+    assert cache.loads("Add(Half(), One(), NegativeOne(), Zero())").doit() == sp.S.Half
+    with pytest.raises(cache.CacheError):
+        cache.dumps(sp.Float(0.5) * x)
+
+
+def test_no_cache_bypasses_it(folder, derive_calls, monkeypatch):
+    monkeypatch.setenv(cache.ENV_BYPASS, "1")
+    cache.model(arm())
+    cache.model(arm())
+    assert len(derive_calls) == 2 and not folder.exists()
+
+
+def test_an_unwritable_folder_only_loses_the_cache(tmp_path, monkeypatch, derive_calls):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.setattr(cache, "DIRECTORY", blocker / "derivations")  # a folder under a file
+    assert cache.model(arm()) == model.derive(arm())
