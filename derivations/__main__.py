@@ -25,7 +25,7 @@ def _results(args) -> int:
     if cond is not None and cond > NEAR_SINGULAR:
         a = d.assignment
         print(f"warning: {a.source}:{a.lines.get('state.q', '?')}: state.q: the pose is close to "
-              f"singular: cond(J) = {cond:.3g} > {NEAR_SINGULAR:g}; the solutions are exact, but "
+              f"singular: cond(J) = {cond:.3g} > {NEAR_SINGULAR:g}; the solutions stand, but "
               f"small changes of p̈ change q̈ and τ a lot", file=sys.stderr)
     checks = None
     if args.random_cases >= 0:

@@ -49,6 +49,7 @@ def _cost(cid: str, s: dict, index: int) -> dict[str, Any]:
         "id": cid, "rule": s["rule"], "kind": s["kind"], "label": s["label"],
         "letter": COST_SYMBOLS.get(cid, str(index + 1)),
         "definition": DEFINITIONS[s["rule"]],
+        "at_values": s.get("at_parameter_values", False),
         "W": s["W"]["latex"], "W_is_identity": _is_identity(s["W"]),
         "qdd": column(s["qdd"]), "qdd_numeric": numeric_column(s["qdd"]),
         "tau": column(s["tau"]), "tau_numeric": numeric_column(s["tau"]),

@@ -37,9 +37,9 @@ def value(expr: sp.Expr, values: dict) -> float | None:
     return float(number.real)
 
 
-def entry(expr: sp.Expr, values: dict) -> dict[str, Any]:
+def entry(expr: sp.Expr, values: dict, exact: bool = True) -> dict[str, Any]:
     return {"latex": latex(expr), "srepr": sp.srepr(expr), "value": value(expr, values),
-            "exact_displayed": not too_large(expr)}
+            "exact_displayed": exact and not too_large(expr) and not expr.has(sp.Float)}
 
 
 def vector(m: sp.Matrix, values: dict) -> list[dict[str, Any]]:
@@ -88,6 +88,7 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
     for cid, s in d.solutions.items():
         solutions[cid] = {
             "kind": s.cost.kind, "rule": s.cost.rule, "label": s.cost.label,
+            "at_parameter_values": s.at_values,
             "W": matrix(s.W, values),
             "qdd": vector(s.qdd, values), "tau": vector(s.tau, values),
             "lambda": vector(s.lam, values), "cost": entry(s.value, values),

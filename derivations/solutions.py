@@ -39,6 +39,7 @@ class Solution:
     tau: sp.Matrix
     lam: sp.Matrix    # Lagrange multiplier of J q̈ = b
     value: sp.Expr    # the cost at the optimum
+    at_values: bool = False  # solved at the parameter values: the closed form was too large
 
 
 def weight(cost: Cost, state: State) -> sp.Matrix:
@@ -87,8 +88,51 @@ def solve(cost: Cost, state: State, b: sp.Matrix) -> Solution:
     return solve_many([cost], state, b)[0]
 
 
-def solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
-    """Solve every cost at one state; all arithmetic is exact, in one field for all costs."""
+class TooLarge(Exception):
+    """An exact solution in the symbolic parameters would be too large to be of use."""
+
+
+TERM_BUDGET = 3000  # polynomial terms in a solution's numerators and denominator
+DIGITS = 30  # significant digits where the pose's sines are transcendental
+
+
+def solve_many(costs, state: State, b: sp.Matrix, values: dict | None = None) -> list[Solution]:
+    """Solve every cost at one state; all arithmetic is exact, in one field for all costs.
+
+    Where a cost's exact solution as a function of the symbolic parameters grows past
+    TERM_BUDGET (a pose with transcendental sines, say, and several parameters), that cost is
+    solved exactly at the parameter `values` instead, and marked `at_values`."""
+    # Sines of a pose that is no rational multiple of π are independent transcendentals: with
+    # symbolic parameters beside them, the multivariate gcds of an exact solve take minutes.
+    transcendental = any(isinstance(a, sp.Function) and not a.free_symbols
+                         for e in (*state.M, *state.J) for a in sp.preorder_traversal(e))
+    symbolic = bool((state.M.free_symbols | state.J.free_symbols | state.h.free_symbols))
+    out = []
+    for cost in costs:
+        try:
+            if transcendental and symbolic and values:
+                raise TooLarge
+            out += _solve_many([cost], state, b)
+        except TooLarge:
+            if not values:
+                raise
+            at = {k: v for k, v in values.items()}
+            fixed = State(*(getattr(state, f).xreplace(at) for f in State.__dataclass_fields__))
+            if transcendental:  # no closed form worth having: 30 significant digits
+                fixed = State(*(getattr(fixed, f).evalf(DIGITS) for f in State.__dataclass_fields__))
+            cost_at = cost if cost.weight is None else Cost(
+                cost.id, cost.kind, cost.rule, cost.weight.xreplace(at), cost.label)
+            b_at = b.xreplace(at).evalf(DIGITS) if transcendental else b.xreplace(at)
+            (s,) = _solve_many([cost_at], fixed, b_at)
+            fields = {**s.__dict__, "cost": cost, "at_values": True}
+            if transcendental:
+                fields |= {k: sp.sympify(v).evalf(DIGITS) for k, v in fields.items()
+                           if k in ("H", "f", "qdd", "tau", "lam", "value")}
+            out.append(Solution(**fields))
+    return out
+
+
+def _solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
     n, m = state.M.rows, state.J.rows
     weights = [weight(c, state) for c in costs]
     M, J, h, rhs_b, *Ws = _domain_matrix(state.M, state.J, state.h, b, *weights)
@@ -124,6 +168,8 @@ def _lu_solve(A: DomainMatrix, rhs: DomainMatrix) -> DomainMatrix:
     R = aug.domain
     num, den = aug.extract(range(rows), range(cols)).solve_den(
         aug.extract(range(rows), range(cols, cols + rhs.shape[1])))
+    if len(den) + sum(len(x) for x in num.to_list_flat()) > TERM_BUDGET:
+        raise TooLarge
     d = K.convert_from(den, R)
     return DomainMatrix([[K.convert_from(x, R) / d for x in row] for row in num.to_list()],
                         num.shape, K)
@@ -241,7 +287,7 @@ def _radicals(e: sp.Expr) -> list[sp.Expr]:
 def solve_all(assignment: Assignment, state: State) -> dict[str, Solution]:
     check_regular(state, assignment)
     b = task_rhs(state, assignment.pdd)
-    return {s.cost.id: s for s in solve_many(assignment.costs, state, b)}
+    return {s.cost.id: s for s in solve_many(assignment.costs, state, b, assignment.values)}
 
 
 def too_large(e: sp.Expr) -> bool:

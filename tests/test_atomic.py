@@ -1,0 +1,158 @@
+"""Atomic outputs: a killed build leaves the previous report as it was, two builds do not mix.
+
+Rule for staging folders: a build stages in <parent>/.<stem>.build-*; one killed before it could
+clean up leaves its folder behind, and the next build of that stem removes any such folder older
+than files.STALE_SECONDS (an hour).
+"""
+import hashlib
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from derivations import files
+from tests.conftest import ROOT
+
+YEAR = 365 * 24 * 3600
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file()}
+
+
+def assert_consistent(folder: Path, stem: str = "homework") -> None:
+    """Every output complete and from the build that wrote the Markdown beside it."""
+    sha = hashlib.sha256((folder / f"{stem}.md").read_bytes()).hexdigest()
+    for suffix in ("pdf", "html", "tex"):
+        data = (folder / f"{stem}.{suffix}").read_bytes()
+        assert f"source-sha256:{sha}".encode() in data or sha.encode() in data, suffix
+        found = set(re.findall(rb"source-sha256:([0-9a-f]{64})", data))
+        assert found <= {sha.encode()}, (suffix, found)
+    assert (folder / f"{stem}.pdf").read_bytes().rstrip().endswith(b"%%EOF")
+    assert (folder / f"{stem}.html").read_bytes().rstrip().endswith(b"</html>")
+    for svg in (folder / "figures").glob("*.svg"):
+        ET.parse(svg)  # complete XML
+    for pdf in (folder / "figures").glob("*.pdf"):
+        assert pdf.read_bytes().rstrip().endswith(b"%%EOF"), pdf
+
+
+def no_partial_files(folder: Path) -> None:
+    strays = [p.name for p in folder.rglob("*") if p.name.startswith(".") or p.suffix == ".tmp"]
+    assert strays == [], strays
+
+
+def report_cmd(folder: Path) -> list[str]:
+    return [sys.executable, "-m", "derivations", "report", str(folder / "results.json"),
+            "--out", str(folder)]
+
+
+def start(folder: Path, epoch: int) -> subprocess.Popen:
+    """A report build in its own process group, so that a kill reaches pandoc too."""
+    return subprocess.Popen(report_cmd(folder), cwd=ROOT, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, start_new_session=True,
+                            env={**os.environ, "SOURCE_DATE_EPOCH": str(epoch)})
+
+
+# ------------------------------------------------------------------ unit: files.py
+
+def test_write_atomic_keeps_the_old_file_when_writing_fails(tmp_path, monkeypatch):
+    target = tmp_path / "out.json"
+    files.write_atomic(target, "old")
+    monkeypatch.setattr(files.os, "replace", lambda *a: (_ for _ in ()).throw(OSError("disk")))
+    with pytest.raises(OSError):
+        files.write_atomic(target, "new" * 1000)
+    assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["out.json"]
+
+
+def test_replace_dir_lets_two_builds_take_turns(tmp_path, monkeypatch):
+    """Two threads moving their staging folders into one target: without the lock the slow
+    renames interleave and the target ends up with files of both."""
+    target = tmp_path / "report"
+    names = [f"f{i}.txt" for i in range(6)]
+    stagings = []
+    for who in "AB":
+        staging = tmp_path / f".report.build-{who}"
+        staging.mkdir()
+        for name in names:
+            (staging / name).write_text(who)
+        stagings.append(staging)
+    real = os.replace
+
+    def slow(src, dst):  # A moves slowly; B starts in the middle of it and moves quickly
+        time.sleep(0.03 if "build-A" in str(src) else 0.002)
+        real(src, dst)
+
+    monkeypatch.setattr(files.os, "replace", slow)
+    threads = [threading.Thread(target=files.replace_dir, args=(s, target)) for s in stagings]
+    threads[0].start()
+    time.sleep(0.08)
+    threads[1].start()
+    for t in threads:
+        t.join()
+    assert len({(target / n).read_text() for n in names}) == 1
+    assert not any(s.exists() for s in stagings)
+
+
+def test_remove_stale_keeps_fresh_folders(tmp_path):
+    old, fresh, other = (tmp_path / ".hw.build-old", tmp_path / ".hw.build-new",
+                         tmp_path / "hw")
+    for folder in (old, fresh, other):
+        folder.mkdir()
+        (folder / "x").write_text("x")
+    os.utime(old, (time.time() - 2 * files.STALE_SECONDS,) * 2)
+    os.utime(other, (time.time() - 2 * files.STALE_SECONDS,) * 2)
+    files.remove_stale(tmp_path, ".hw.build-")
+    assert not old.exists() and fresh.exists() and other.exists()
+
+
+# ------------------------------------------------------------------ end to end: kill and race
+
+@pytest.fixture
+def report_copy(homework_report, tmp_path):
+    folder = tmp_path / "homework"
+    shutil.copytree(homework_report, folder)
+    return folder
+
+
+def test_killed_builds_leave_the_previous_report_intact(report_copy):
+    before = snapshot(report_copy)
+    assert_consistent(report_copy)
+    for seconds in (0.2, 0.5, 1.0, 2.0, 3.0):
+        proc = start(report_copy, epoch=YEAR)  # a finished build would differ: its date
+        time.sleep(seconds)
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+        after = snapshot(report_copy)
+        no_partial_files(report_copy)
+        assert after.keys() == before.keys()
+        if after != before:  # the build got as far as moving its files: then all of them
+            assert proc.returncode == -signal.SIGKILL
+            assert_consistent(report_copy)
+            assert [k for k in after if after[k] == before[k]] != list(after)
+            before = after  # the next kill must keep this one
+        assert_consistent(report_copy)
+
+
+def test_two_builds_at_once_do_not_mix_and_stale_staging_goes(report_copy):
+    parent = report_copy.parent
+    stale = parent / ".homework.build-killed"
+    (stale / "figures").mkdir(parents=True)
+    (stale / "homework.md").write_text("half")
+    os.utime(stale, (time.time() - 2 * files.STALE_SECONDS,) * 2)
+    procs = [start(report_copy, epoch=YEAR), start(report_copy, epoch=2 * YEAR)]
+    for proc in procs:
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 0, err.decode()
+    no_partial_files(report_copy)
+    assert_consistent(report_copy)
+    assert not stale.exists()
+    assert [p.name for p in parent.iterdir() if p.name.startswith(".homework.build-")] == []

@@ -1,0 +1,390 @@
+"""Hostile input: nothing in an assignment, claims file or template runs, hangs or leaks a file.
+
+Every case must be refused quickly (BUDGET seconds) with the project's one error type, and the
+canary strings, which would create a file if anything evaluated them, must leave no file behind.
+"""
+import hashlib
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import sympy as sp
+
+from derivations import publish
+from derivations.assignment import load
+from derivations.claims import _read as read_claims
+from derivations.errors import InputError
+from derivations.expressions import parse_expression
+from derivations.latex import LatexError, matrix_symbol_name, parse_latex, parse_matrix_formula
+from derivations.render import TemplateError, render
+from tests.conftest import HOMEWORK, ROOT
+
+BUDGET = 2.0  # seconds for any one refusal
+HOMEWORK_TEXT = HOMEWORK.read_text(encoding="utf-8")
+
+
+def canaries(folder: Path) -> list[str]:
+    """Expressions that would create folder/CANARY* if anything evaluated them."""
+    c = str(folder / "CANARY")
+    return [f"__import__('os').system('touch {c}1')",
+            f"__import__('pathlib').Path('{c}2').touch()",
+            f"open('{c}3', 'w')",
+            f"exec(\"open('{c}4', 'w')\")",
+            f"eval(\"__import__('os').system('touch {c}5')\")",
+            f"[c for c in ().__class__.__base__.__subclasses__()]",
+            f"(lambda: __import__('os').system('touch {c}6'))()",
+            f"sin.__globals__['__builtins__']['open']('{c}7', 'w')",
+            f"Symbol('x') + open('{c}8', 'w')"]
+
+
+HOSTILE = [
+    "l.__class__", "().__class__.__mro__", "lambda: 1", "9**9**9", "9^9^9", "10**64**64",
+    "((((9**60)**60)**60)**60)", "((l**64)**64)**64", "(" * 1000 + "1" + ")" * 1000,
+    "(" * 41 + "1" + ")" * 41, "1+" * 5000 + "1", "l" * 100_000, "9" * 5000, "1e400",
+    "-1e400", "1e31", "exp(exp(exp(100)))", "exp(10**64)", "sin(10**100)", "nan", "inf",
+    "\uff4c", "\uff11", "l\u200b", "\u202el", "l\x00", "sqrt(-1)", "log(0)", "acos(2)",
+    "tan(pi/2)", "(-1)**(1/2)", "1/0", "0**-1", "l[0]", "l if l else l", "f'{l}'", "b'x'",
+    "1j", "...", "{1: 2}", "[1, 2]", "l @ l", "l % 2", "l < 2", "import os", "del l",
+    "l := 1", "*l", "print(1)", "globals()", "Symbol('x')",
+]
+
+# (where in homework.yaml, how to put an expression there); the line is what the error must name
+FIELDS = {
+    "parameters.g.value": ("  g: {value: 9.81, unit: m/s^2, description: gravitational acceleration}",
+                           "  g: {{value: {x}, unit: m/s^2}}"),
+    "robot.links[0].length": ("    - {length: l, mass: m}", "    - {{length: {x}, mass: m}}"),
+    "robot.gravity[1]": ("  gravity: [0, -g]", "  gravity: [0, {x}]"),
+    "state.q[0]": ("  q: [-pi/4, pi/2, -pi/2]", "  q: [{x}, pi/2, -pi/2]"),
+    "task.pdd[0]": ("  pdd: [-1, 0]", "  pdd: [{x}, 0]"),
+}
+
+
+def yaml_string(text: str) -> str:
+    """`text` as a YAML double-quoted scalar (escapes keep null bytes and quotes intact)."""
+    out = "".join(f"\\x{ord(ch):02x}" if ord(ch) < 32 or ch in "\"\\" else ch for ch in text)
+    return f'"{out}"'
+
+
+def assignment_with(tmp_path: Path, field: str, expression: str) -> Path:
+    old, new = FIELDS[field]
+    assert old in HOMEWORK_TEXT, old
+    path = tmp_path / "hostile.yaml"  # the first occurrence: links[0]
+    path.write_text(HOMEWORK_TEXT.replace(old, new.format(x=yaml_string(expression)), 1),
+                    encoding="utf-8")
+    return path
+
+
+def line_of(path: Path, needle: str) -> int:
+    return next(i for i, ln in enumerate(path.read_text().splitlines(), 1) if needle in ln)
+
+
+def refused(call, error=InputError):
+    start = time.perf_counter()
+    with pytest.raises(error) as info:
+        call()
+    seconds = time.perf_counter() - start
+    assert seconds < BUDGET, f"took {seconds:.2f} s"
+    return info.value
+
+
+# ------------------------------------------------------------------ expressions and assignments
+
+@pytest.mark.parametrize("text", HOSTILE + canaries(Path("/tmp/never")), ids=lambda t: repr(t[:24]))
+def test_expression_parser_refuses_hostile_text(text):
+    refused(lambda: parse_expression(text, {"l": sp.Symbol("l", positive=True)}))
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 1e308, 10**5000,
+                                   b"1", [1], {"a": 1}, None, True],
+                         ids=lambda v: type(v).__name__ + str(v)[:8] if not isinstance(v, int)
+                         else f"int{v.bit_length()}bits")
+def test_expression_parser_refuses_hostile_values(value):
+    refused(lambda: parse_expression(value, {}))
+
+
+@pytest.mark.parametrize("field", FIELDS)
+def test_every_expression_field_refuses_the_corpus_and_runs_nothing(tmp_path, field):
+    box = tmp_path / "box"
+    box.mkdir()
+    old, _ = FIELDS[field]
+    for text in HOSTILE + canaries(box):
+        path = assignment_with(tmp_path, field, text)
+        error = refused(lambda: load(path))
+        assert error.file == str(path) and error.key == field, (text, str(error))
+        assert error.line == HOMEWORK_TEXT.splitlines().index(old) + 1, (text, str(error))
+        assert "\n" not in str(error)
+    assert list(box.iterdir()) == []  # no canary
+
+
+def test_parameter_values_make_a_harmless_expression_huge(tmp_path):
+    """(l+1)**64 reads fine, but not once l is 1e30; exp(exp(exp(l))) neither."""
+    for inertia, value in (("(l+1)**64", "1e30"), ("exp(exp(exp(l)))", "100")):
+        text = HOMEWORK_TEXT.replace("l: {value: 1.0,", f"l: {{value: {value},").replace(
+            "inertia: m*l**2/12", f"inertia: {inertia}")
+        path = tmp_path / "huge.yaml"
+        path.write_text(text)
+        error = refused(lambda: load(path))
+        assert error.key == "robot.links[2].inertia", str(error)
+
+
+def billion_laughs(levels: int = 9, width: int = 10) -> str:
+    lines = ["a0: &a0 [lol]"]
+    for i in range(1, levels):
+        lines.append(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * width) + "]")
+    return "\n".join(lines) + "\n"
+
+
+YAML_CASES = {
+    "python_apply": HOMEWORK_TEXT.replace(
+        "m: {value: 1.0,", "m: {value: !!python/object/apply:os.system ['touch {box}/CANARY'],"),
+    "python_apply_top": "!!python/object/apply:os.system ['touch {box}/CANARY']\n",
+    "python_name": HOMEWORK_TEXT.replace("name: homework", "name: !!python/name:os.system"),
+    "python_object": HOMEWORK_TEXT.replace(
+        "title: Redundancy", "title: !!python/object/new:os.system ['touch {box}/CANARY']\n"
+        "x: Redundancy"),
+    "unknown_tag": HOMEWORK_TEXT.replace("name: homework", "name: !shell homework"),
+    "binary_tag": HOMEWORK_TEXT.replace("name: homework", "name: !!binary aGVsbG8="),
+    "set_tag": HOMEWORK_TEXT.replace("name: homework", "name: !!set {a, b}"),
+    "billion_laughs": billion_laughs() + HOMEWORK_TEXT,
+    "laughs_in_costs": HOMEWORK_TEXT.replace(
+        "costs: [joint, absolute, inertia, torque]",
+        billion_laughs().replace("lol", "joint") + "costs: *a8"),
+    "deep_lists": "parameters: " + "[" * 100_000 + "]" * 100_000 + "\n",
+    "deep_maps": "parameters: " + "{a: " * 20_000 + "1" + "}" * 20_000 + "\n",
+    "large_file": HOMEWORK_TEXT + "# " + "x" * (3 * 1024 * 1024) + "\n",
+    "long_list": HOMEWORK_TEXT.replace("costs: [joint, absolute, inertia, torque]",
+                                       "costs: [" + "joint, " * 30_000 + "joint]"),
+    "null_byte": HOMEWORK_TEXT.replace("name: homework", "name: home\x00work"),
+    "huge_int": HOMEWORK_TEXT.replace("q: [-pi/4,", "q: [0x" + "f" * 5000 + ","),
+    "huge_decimal": HOMEWORK_TEXT.replace("value: 1.0, unit: kg", "value: " + "9" * 5000
+                                          + ", unit: kg"),
+    "float_1e400": HOMEWORK_TEXT.replace("value: 1.0, unit: kg", "value: 1e400, unit: kg"),
+    "float_nan": HOMEWORK_TEXT.replace("value: 1.0, unit: kg", "value: .nan, unit: kg"),
+    "float_inf": HOMEWORK_TEXT.replace("value: 1.0, unit: kg", "value: -.inf, unit: kg"),
+    "not_utf8": None,  # written as bytes below
+}
+
+
+def write_case(tmp_path: Path, case: str) -> tuple[Path, Path]:
+    box = tmp_path / "box"
+    box.mkdir(exist_ok=True)
+    path = tmp_path / f"{case}.yaml"
+    if case == "not_utf8":
+        path.write_bytes(HOMEWORK_TEXT.replace("name: homework", "name: h\xe9").encode("latin-1",
+                                                                                      "replace"))
+    else:
+        path.write_text(YAML_CASES[case].replace("{box}", str(box)), encoding="utf-8")
+    return path, box
+
+
+@pytest.mark.parametrize("case", YAML_CASES)
+def test_hostile_yaml_is_refused_quickly(tmp_path, case):
+    path, box = write_case(tmp_path, case)
+    error = refused(lambda: load(path))
+    assert error.file == str(path) and "\n" not in str(error), str(error)
+    assert list(box.iterdir()) == []
+
+
+def run_cli(*args, timeout=30, env=None):
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "derivations", *map(str, args)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, **(env or {})})
+    return done, time.perf_counter() - start
+
+
+@pytest.mark.parametrize("case", ["python_apply", "billion_laughs", "null_byte", "float_1e400",
+                                  "large_file"])
+def test_cli_exits_2_with_one_line(tmp_path, case):
+    path, box = write_case(tmp_path, case)
+    done, seconds = run_cli("results", path, "--out", tmp_path / "out", "--random-cases", "-1",
+                            timeout=10)
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2, done.stderr
+    assert len(lines) == 1 and lines[0].startswith(f"error: {path}"), done.stderr
+    assert seconds < BUDGET + 3, seconds  # the budget plus the interpreter's start
+    assert not (tmp_path / "out").exists() and list(box.iterdir()) == []
+
+
+def test_cli_names_file_line_and_key(tmp_path):
+    path = assignment_with(tmp_path, "task.pdd[0]", "__import__('os').system('true')")
+    done, _ = run_cli("results", path, "--out", tmp_path / "out", timeout=10)
+    assert done.returncode == 2
+    assert done.stderr.startswith(f"error: {path}:{line_of(path, 'pdd:')}: task.pdd[0]: "), \
+        done.stderr
+
+
+# ------------------------------------------------------------------ claims: LaTeX and the file
+
+LATEX_HOSTILE = [
+    r"\input{/etc/passwd}", r"\include{/etc/passwd}", r"\write18{touch CANARY}",
+    r"\immediate\write18{rm -rf /}", r"\def\x{1}\x", r"\newcommand{\x}{1}\x", r"\catcode`\@=11",
+    r"\csname input\endcsname{/etc/passwd}", "^^5cinput{/etc/passwd}", r"\openin1=/etc/passwd",
+    "{" * 100_000 + "l" + "}" * 100_000, "(" * 100_000 + "l" + ")" * 100_000,
+    r"\left(" * 3000 + "l" + r"\right)" * 3000, r"\frac{" * 5000, r"\sqrt{" * 200 + "l",
+    "l" * 1_000_000, "l + " * 300_000, "x" * (1024 * 1024), "1" * 9000, "9^{9^{9}}",
+    "9^{10000}", "2^{2^{2^{2^{2^{2}}}}}", r"\sqrt[100000]{2}", r"\frac{1}{0}", "0^{-1}",
+    r"\sqrt{-1}", "l\x00", "l\u00b2", "\u0663 l", "\uff4c", "\u202el", r"\begin{pmatrix}"
+    + r"\begin{pmatrix}" * 200 + "l" + r"\end{pmatrix}" * 201, "%" * 50 + "l", "$l$",
+    r"\begin{verbatim}l\end{verbatim}", r"\url{file:///etc/passwd}", r"\href{x}{l}",
+]
+
+
+@pytest.mark.parametrize("text", LATEX_HOSTILE, ids=lambda t: repr(t[:20]))
+def test_latex_parsers_refuse_hostile_text(text):
+    symbols = {"l": sp.Symbol("l"), "m": sp.Symbol("m")}
+    refused(lambda: parse_latex(text, symbols), LatexError)
+    refused(lambda: parse_matrix_formula(text, {"l": (1, 1), "W": (3, 3)}), LatexError)
+    refused(lambda: matrix_symbol_name(text), LatexError)
+
+
+CLAIMS_HEAD = f"assignment: {HOMEWORK}\nsymbols: {{l: l, m: m, g: g}}\nclaims:\n"
+CLAIM = "  - {{id: c{i}, section: s, kind: value, quantity: M_general, latex: {latex}}}\n"
+
+
+def claims_file(tmp_path: Path, latexes: list[str]) -> Path:
+    path = tmp_path / "claims.yaml"
+    path.write_text(CLAIMS_HEAD + "".join(CLAIM.format(i=i, latex=yaml_string(t))
+                                          for i, t in enumerate(latexes)), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("case", ["billion_laughs", "python_apply_top", "unknown_tag",
+                                  "null_byte", "large_file"])
+def test_claims_file_refuses_hostile_yaml(tmp_path, case):
+    box = tmp_path / "box"
+    box.mkdir()
+    text = {"billion_laughs": CLAIMS_HEAD.replace("claims:", billion_laughs() + "claims: *a8"),
+            "python_apply_top": YAML_CASES["python_apply_top"],
+            "unknown_tag": CLAIMS_HEAD + "  - !shell {id: a}\n",
+            "null_byte": CLAIMS_HEAD + "  - {id: \x00}\n",
+            "large_file": CLAIMS_HEAD + "#" * (3 * 1024 * 1024)}[case]
+    path = tmp_path / "claims.yaml"
+    path.write_text(text.replace("{box}", str(box)), encoding="utf-8")
+    error = refused(lambda: read_claims(path))
+    assert error.file == str(path) and "\n" not in str(error), str(error)
+    assert list(box.iterdir()) == []
+
+
+def test_check_cli_reads_hostile_latex_as_unparsed_and_runs_nothing(tmp_path):
+    """One derivation, every hostile LaTeX as a claim: each comes back unparsed, quoting why."""
+    box = tmp_path / "box"
+    box.mkdir()
+    latexes = [t for t in LATEX_HOSTILE if len(t) < 200_000 and "\x00" not in t] + [
+        rf"\write18{{touch {box}/CANARY}}", rf"\input{{{box}/x}}"]
+    path = claims_file(tmp_path, latexes)
+    done, seconds = run_cli("check", path, "--json", timeout=60)
+    assert done.returncode == 1, done.stderr
+    import json
+    verdicts = json.loads(done.stdout)["claims"]
+    assert [v["verdict"] for v in verdicts] == ["unparsed"] * len(latexes), done.stdout[:2000]
+    assert all(v["diagnosis"] for v in verdicts)
+    assert list(box.iterdir()) == []
+
+
+# ------------------------------------------------------------------ templates
+
+TEMPLATE_ESCAPES = [
+    "<< ''.__class__.__mro__ >>",
+    "<< ().__class__.__base__.__subclasses__() >>",
+    "<< cycler.__init__.__globals__.os.system('touch {box}/CANARY') >>",
+    "<< lipsum.__globals__['os'].system('touch {box}/CANARY') >>",
+    "<< joiner.__init__.__globals__.os.popen('touch {box}/CANARY').read() >>",
+    "<< self.__init__.__globals__ >>",
+    "<% set c = ''.__class__ %><< c >>",
+    "<< '{0.__class__}'.format(title) >>",
+    "<< title.__class__.__subclasses__ >>",
+    "<< range(10**9)|list|length >>",
+    "<< undefined_name >>",
+    "<< os.system('touch {box}/CANARY') >>",
+]
+
+
+@pytest.mark.parametrize("body", TEMPLATE_ESCAPES)
+def test_templates_cannot_reach_python(tmp_path, body):
+    box = tmp_path / "box"
+    box.mkdir()
+    (tmp_path / "t" / "en").mkdir(parents=True)
+    template = tmp_path / "t" / "en" / "report.md.j2"
+    template.write_text("# Title\n\n" + body.replace("{box}", str(box)) + "\n")
+    error = refused(lambda: render({"title": "x"}, name="hw", root=tmp_path / "t"), TemplateError)
+    assert error.file and error.file.endswith("en/report.md.j2") and error.line == 3, str(error)
+    assert list(box.iterdir()) == []
+
+
+# ------------------------------------------------------------------ pandoc and LaTeX
+
+def publish_markdown(tmp_path: Path, markdown: str, **kwargs):
+    src, out = tmp_path / "src", tmp_path / "out"
+    src.mkdir()
+    out.mkdir()
+    md = src / "r.md"
+    md.write_text(markdown, encoding="utf-8")
+    meta = dict(title="t", source_sha256=hashlib.sha256(md.read_bytes()).hexdigest(),
+                assignment="a", code_version="c", build_date="2000-01-01")
+    return lambda: publish.build(md, out, "r", metadata=meta, **kwargs), out
+
+
+SECRET = b"SECRET-d41d8cd98f00"
+
+
+def leaked(out: Path) -> list[str]:
+    return [str(f) for f in out.rglob("*") if f.is_file() and SECRET in f.read_bytes()]
+
+
+@pytest.mark.parametrize("src", ["{secret}", "../secret.svg", "file://{secret}",
+                                 "src/../../secret.svg"])
+def test_figures_outside_the_markdown_folder_are_refused(tmp_path, src):
+    secret = tmp_path / "secret.svg"
+    secret.write_bytes(b'<svg xmlns="http://www.w3.org/2000/svg" width="9" height="9"><text>'
+                       + SECRET + b"</text></svg>")
+    build, out = publish_markdown(tmp_path, f"# T\n\n![x]({src.format(secret=secret)})\n")
+    refused(build, publish.PublishError)
+    assert list(out.rglob("*")) == []
+
+
+@pytest.mark.parametrize("markdown", [
+    "# T\n\n```{{=latex}}\n\\input{{{secret}}}\n```\n",
+    "# T\n\n\\input{{{secret}}}\n",
+    "# T\n\n```{{=typst}}\n#read(\"{secret}\")\n```\n",
+    "# T\n\n<iframe src=\"file://{secret}\"></iframe>\n",
+    "# T\n\n```{{=html}}\n<img src=\"{secret}\">\n```\n",
+])
+@pytest.mark.parametrize("engine", ["typst", "xelatex"])
+def test_raw_blocks_do_not_leak_files(tmp_path, markdown, engine):
+    if engine == "xelatex" and publish.shutil.which("xelatex") is None:
+        pytest.skip("xelatex not installed")
+    secret = tmp_path / "secret.tex"
+    secret.write_bytes(SECRET + b"\n")
+    build, out = publish_markdown(tmp_path, markdown.format(secret=secret), engine=engine)
+    try:
+        build()
+    except publish.PublishError:
+        pass  # refusing is fine; leaking is not
+    assert leaked(out) == []
+    pdf = out / "r.pdf"
+    if pdf.exists() and publish.shutil.which("pdftotext"):
+        text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True).stdout
+        assert SECRET not in text
+
+
+def test_xelatex_runs_without_shell_escape(tmp_path, monkeypatch):
+    calls = []
+
+    def fake_run(cmd, cwd, **kwargs):
+        calls.append((cmd, kwargs.get("env", {})))
+        Path(cwd, "report.pdf").write_bytes(b"%PDF-1.5\n%%EOF\n")
+        return subprocess.CompletedProcess(cmd, 0, b"", b"")
+
+    monkeypatch.setattr(publish, "find_xelatex", lambda: Path("/usr/bin/xelatex"))
+    monkeypatch.setattr(publish.subprocess, "run", fake_run)
+    publish.latex_to_pdf("\\documentclass{article}", {}, 0)
+    assert calls
+    for cmd, env in calls:
+        assert "-no-shell-escape" in cmd and not any("shell-escape" in a and a != "-no-shell-escape"
+                                                     for a in cmd), cmd
+        assert "-shell-restricted" not in cmd
+        assert env.get("openin_any") == "p" and env.get("openout_any") == "p"
