@@ -93,11 +93,17 @@ def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[
                          key=lambda c: c[f"norm_{key}_value"], default=None)
                 for key in ("qdd", "tau")}
     checks = [_check(c) for c in results.get("checks", [])]
+    # Not redundant (as many joints as task coordinates): J is square and every cost must give
+    # q̈ = J⁻¹(p̈ − J̇q̇). Whether they do is read off the exact results, not assumed.
+    first = next(iter(sols.values()))
+    agree = all([e["srepr"] for e in s["qdd"]] == [e["srepr"] for e in first["qdd"]]
+                for s in sols.values())
     return {
         "name": results["name"], "title": own.get("title", results["title"]),
         "description": own.get("description", results.get("description", "")),
         "edition": edition,
         "n": n, "joints": list(range(1, n + 1)),
+        "redundant": n > 2, "costs_agree": agree,
         "parameters": [{"name": k, **v, "value": number(results["parameters"][k])
                         if results["parameters"][k] is not None else None,
                         "exact": v["exact"]["latex"] if v["exact"] else None}

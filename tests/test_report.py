@@ -129,3 +129,41 @@ def test_a_path_out_of_reach_is_refused_with_its_line(write_yaml, tmp_path):
     assert f"{path}:{line}: trajectory.path" in done.stderr or f"{path}:" in done.stderr
     assert "workspace" in done.stderr or "reach" in done.stderr
     assert not (tmp_path / "out" / "results.json").exists()
+
+
+def _build(assignment: Path, out: Path) -> subprocess.CompletedProcess:
+    done = subprocess.run([sys.executable, "-m", "derivations", "results", str(assignment),
+                           "--out", str(out), "--random-cases", "0"], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    report_run = subprocess.run([sys.executable, "-m", "derivations", "report",
+                                 str(out / "results.json"), "--out", str(out), "--formats", "pdf"],
+                                cwd=ROOT, capture_output=True, text=True)
+    assert report_run.returncode == 0, report_run.stderr
+    return done
+
+
+def test_two_link_report_says_the_costs_agree(tmp_path):
+    _build(ROOT / "data" / "two_link.yaml", tmp_path / "two_link")
+    md = (tmp_path / "two_link" / "two_link.md").read_text()
+    assert "not redundant" in md and "every cost gives the same" in md
+
+
+def test_symbolic_parameters_give_expressions_and_placeholder_figures(write_yaml, tmp_path):
+    text = (ROOT / "data" / "homework.yaml").read_text()
+    text = text.replace("m: {value: 1.0, unit: kg, description: link mass}", "m: {unit: kg}")
+    text = text[:text.index("# A whole motion")]  # a motion needs numbers
+    out = tmp_path / "symbolic"
+    _build(write_yaml(text), out)
+    md = (out / "homework.md").read_text()
+    assert "| $m$ | symbolic |" in md  # the parameter table says m has no value
+    assert "\\frac{\\sqrt{2} l m \\left(27 g - 1\\right)}{12}" in md  # τ keeps m
+    assert 'id="placeholder"' in (out / "figures" / "tau.svg").read_text()  # τ needs m
+    assert 'id="placeholder"' not in (out / "figures" / "qdd.svg").read_text()  # q̈ does not
+
+
+def test_a_near_singular_pose_is_warned_about(write_yaml, tmp_path):
+    text = (ROOT / "data" / "two_link.yaml").read_text().replace("q: [pi/6, pi/3]",
+                                                                 "q: [pi/6, 1/2000]")
+    done = _build(write_yaml(text), tmp_path / "near")
+    assert "close to singular: cond(J) = " in done.stderr

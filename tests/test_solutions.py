@@ -99,3 +99,11 @@ def test_a_transcendental_pose_with_symbolic_parameters_is_solved_at_the_values(
     for s in d.solutions.values():
         assert s.at_values and s.qdd.has(sp.Float)
         assert np.allclose(J @ np.array(s.qdd.evalf(), dtype=float), b, atol=1e-12)
+
+
+def test_the_two_link_arm_is_not_redundant_so_every_cost_agrees():
+    from tests.conftest import ROOT
+    d = derivation(load(ROOT / "data" / "two_link.yaml"))
+    J_inv_b = d.state.J.inv() * task_rhs(d.state, d.assignment.pdd)
+    for s in d.solutions.values():
+        assert _zero(s.qdd - J_inv_b), s.cost.id
