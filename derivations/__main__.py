@@ -64,14 +64,19 @@ def _results(args) -> int:
 def _report(args) -> int:
     from .publish import PublishError
     from .report import build
-    try:
-        outputs = build(Path(args.results), Path(args.out), edition=args.edition,
-                        engine=args.engine, formats=tuple(args.formats.split(",")))
-    except PublishError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    for path in outputs.values():
-        print(f"wrote            {path}")
+    editions = args.edition.split(",")
+    for edition in editions:
+        if edition not in ("en", "zh"):
+            raise InputError(f"unknown edition {edition!r}", key="--edition", accepted="en, zh, or en,zh")
+    for edition in editions:
+        try:
+            outputs = build(Path(args.results), Path(args.out), edition=edition,
+                            engine=args.engine, formats=tuple(args.formats.split(",")))
+        except PublishError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        for path in outputs.values():
+            print(f"wrote            {path}")
     return 0
 
 
@@ -110,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("report", help="render results.json to Markdown, PDF, HTML and LaTeX")
     p.add_argument("results", help="a results.json written by the results command")
     p.add_argument("--out", required=True, help="the report folder")
-    p.add_argument("--edition", default="en", choices=("en", "zh"))
+    p.add_argument("--edition", default="en", help="en, zh, or several: en,zh")
     p.add_argument("--engine", default="typst", choices=("typst", "xelatex"))
     p.add_argument("--formats", default="pdf,html,tex", help="comma-separated: pdf,html,tex")
     p.set_defaults(run=_report)

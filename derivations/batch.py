@@ -65,8 +65,8 @@ def build(path: Path, out_root: Path, *, editions=EDITIONS, random_cases: int = 
     claims = Path(path).with_name(f"{name}_claims.yaml")
     commands = [["results", rel, "--out", str(out), "--random-cases", str(random_cases)]
                 + (["--claims", os.path.relpath(claims, ROOT)] if claims.is_file() else [])]
-    commands += [["report", str(out / "results.json"), "--out", str(out), "--edition", e]
-                 for e in editions]
+    commands.append(["report", str(out / "results.json"), "--out", str(out),
+                     "--edition", ",".join(editions)])
     for args in commands:
         done = subprocess.run([sys.executable, "-m", "derivations", *args], cwd=ROOT,
                               capture_output=True, text=True, env=environment())

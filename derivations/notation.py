@@ -3,12 +3,10 @@ from __future__ import annotations
 
 import re
 
-import sympy as sp
-
 _SUBSCRIPTED = re.compile(r"^(q|qd|qdd)(\d+)$")
 
 
-def symbol_names(expr) -> dict[sp.Symbol, str]:
+def symbol_names(expr) -> dict:
     names = {}
     for s in getattr(expr, "free_symbols", ()):
         match = _SUBSCRIPTED.match(s.name)
@@ -20,6 +18,7 @@ def symbol_names(expr) -> dict[sp.Symbol, str]:
 
 def latex(expr) -> str:
     """LaTeX of a sympy expression or matrix: pmatrix, products without dots, q̇ as \\dot{q}."""
+    import sympy as sp  # here, so that rendering templates from results.json does not load it
     if isinstance(expr, (int, float)):
         expr = sp.sympify(expr)
     return sp.latex(expr, symbol_names=symbol_names(expr), mat_str="pmatrix", mat_delim="",

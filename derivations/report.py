@@ -101,6 +101,38 @@ def draw_motion(data: dict[str, Any], folder: Path) -> dict[str, str]:
     return {k: f"figures/{Path(p).name}" for k, p in files.items()}
 
 
+FIGURE_KEY = "drawn-from.json"  # in figures/: which inputs the figures were drawn from
+
+
+def figure_key(results_path: Path) -> str:
+    """A hash of everything the figures depend on: the results, the motion, the drawing code."""
+    import hashlib
+    import matplotlib
+    digest = hashlib.sha256(matplotlib.__version__.encode())
+    here = Path(__file__).resolve().parent
+    for path in (results_path, results_path.parent / "trajectory.json",
+                 here / "figures.py", here / "trajectory_figures.py", Path(__file__)):
+        digest.update(path.read_bytes() if path.is_file() else b"-")
+    return digest.hexdigest()
+
+
+def reuse_figures(key: str, out_dir: Path, staging: Path) -> dict[str, str] | None:
+    """The figures already in out_dir, copied into staging, if they were drawn from `key`."""
+    import shutil
+    try:
+        saved = json.loads((out_dir / "figures" / FIGURE_KEY).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    files = saved.get("figures", {})
+    if saved.get("key") != key or not all((out_dir / p).is_file() for p in files.values()):
+        return None
+    (staging / "figures").mkdir(parents=True, exist_ok=True)
+    for rel in files.values():
+        shutil.copy2(out_dir / rel, staging / rel)
+    shutil.copy2(out_dir / "figures" / FIGURE_KEY, staging / "figures" / FIGURE_KEY)
+    return files
+
+
 def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str = "typst",
           formats: tuple[str, ...] = FORMATS, templates: Path | None = None,
           log=print) -> dict[str, Path]:
@@ -119,8 +151,15 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
     staging = Path(tempfile.mkdtemp(prefix=f".{stem}.build-", dir=out_dir.parent))
     try:
         t = time.perf_counter()
-        figs = draw_figures(results, staging / "figures", results_path.parent)
-        log(f"figures {time.perf_counter() - t:6.2f} s")
+        key = figure_key(results_path)
+        figs = reuse_figures(key, out_dir, staging)
+        if figs is None:
+            figs = draw_figures(results, staging / "figures", results_path.parent)
+            (staging / "figures" / FIGURE_KEY).write_text(
+                json.dumps({"key": key, "figures": figs}, indent=1) + "\n", encoding="utf-8")
+            log(f"figures {time.perf_counter() - t:6.2f} s")
+        else:
+            log(f"figures {time.perf_counter() - t:6.2f} s  (unchanged, reused)")
         t = time.perf_counter()
         prov = provenance(results)
         ctx = _context.build(results, provenance=prov, figures=figs, edition=edition)

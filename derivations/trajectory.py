@@ -928,7 +928,9 @@ def report_data(assignment: Assignment, model: Model, samples: int = 400) -> tup
                       "length": float(np.hypot(*np.subtract(path.end, path.start)))}
     else:
         described |= {"centre": list(path.centre), "radius": path.radius, "turns": path.turns}
-    summaries = {cid: summary(m, trajectory) for cid, m in motions.items()}
+    # wall-clock seconds would make results.json differ from build to build
+    summaries = {cid: {k: v for k, v in summary(m, trajectory).items() if k != "seconds"}
+                 for cid, m in motions.items()}
     series = {}
     for cid, m in motions.items():
         idx = np.unique(np.linspace(0, len(m.t) - 1, min(samples, len(m.t))).round().astype(int))

@@ -135,7 +135,7 @@ def test_killed_builds_leave_the_previous_report_intact(report_copy):
         no_partial_files(report_copy)
         assert after.keys() == before.keys()
         if after != before:  # the build got as far as moving its files: then all of them
-            assert proc.returncode == -signal.SIGKILL
+            assert proc.returncode in (0, -signal.SIGKILL)  # killed, or done before the kill
             assert_consistent(report_copy)
             assert [k for k in after if after[k] == before[k]] != list(after)
             before = after  # the next kill must keep this one

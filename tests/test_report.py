@@ -167,3 +167,19 @@ def test_a_near_singular_pose_is_warned_about(write_yaml, tmp_path):
                                                                  "q: [pi/6, 1/2000]")
     done = _build(write_yaml(text), tmp_path / "near")
     assert "close to singular: cond(J) = " in done.stderr
+
+
+def test_figures_are_reused_only_while_their_inputs_are_unchanged(homework_report, tmp_path):
+    out = tmp_path / "homework"
+    shutil.copytree(homework_report, out)
+    lines: list[str] = []
+    report.build(out / "results.json", out, formats=("html",), log=lines.append)
+    assert any("reused" in line for line in lines if line.startswith("figures"))
+    results = json.loads((out / "results.json").read_text())
+    results["solutions"]["joint"]["tau"][0]["value"] += 1.0  # the bars must be redrawn
+    (out / "results.json").write_text(json.dumps(results))
+    before = (out / "figures" / "tau.svg").read_bytes()
+    lines.clear()
+    report.build(out / "results.json", out, formats=("html",), log=lines.append)
+    assert not any("reused" in line for line in lines)
+    assert (out / "figures" / "tau.svg").read_bytes() != before
