@@ -15,6 +15,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
@@ -499,6 +500,16 @@ def build(markdown_path: Path, out_dir: Path, stem: str, *, edition: str = "en",
         find_xelatex()
     seconds["check"] = time.perf_counter() - t0
 
+    # The HTML depends on nothing else: convert it (a pandoc process) while the rest is made.
+    html_job = None
+    if "html" in formats:
+        def html_step() -> tuple[str, float]:
+            t = time.perf_counter()
+            return markdown_to_html(markdown_path, meta, edition), time.perf_counter() - t
+        pool = ThreadPoolExecutor(max_workers=1)
+        html_job = pool.submit(html_step)
+        pool.shutdown(wait=False)
+
     tex = None
     if "tex" in formats or ("pdf" in formats and engine == "xelatex"):
         t0 = time.perf_counter()
@@ -523,12 +534,10 @@ def build(markdown_path: Path, out_dir: Path, stem: str, *, edition: str = "en",
         paths["pdf"].write_bytes(pdf)
         seconds["pdf"] = time.perf_counter() - t0
 
-    if "html" in formats:
-        t0 = time.perf_counter()
+    if html_job is not None:
+        page, seconds["html"] = html_job.result()  # re-raises the conversion's error
         paths["html"] = out_dir / f"{stem}.html"
-        paths["html"].write_text(markdown_to_html(markdown_path, meta, edition),
-                                 encoding="utf-8")
-        seconds["html"] = time.perf_counter() - t0
+        paths["html"].write_text(page, encoding="utf-8")
 
     return Published({k: paths[k] for k in FORMATS if k in paths}, seconds)
 
