@@ -586,14 +586,13 @@ class _Parser:
                              "(\\ddot{q}), \\mathrm{name}, \\begin{pmatrix}", tok)
         raise self.error(f"expected {ACCEPTED_PRIMARY}", tok)
 
-    def accented(self):
-        tok = self.next()
-        accent = tok.value
-        inner = self.peek()
-        braced = inner.kind == "LBRACE"
+    def accented_name(self, accent: str) -> str:
+        """After an accent command: one letter (or greek letter), braced with its subscript or
+        not, as the name `qddot`, `qddot_1`, `thetadot`."""
+        braced = self.peek().kind == "LBRACE"
         if braced:
             self.next()
-            inner = self.peek()
+        inner = self.peek()
         if inner.kind == "LETTER":
             base = inner.text
         elif inner.kind == "CMD" and inner.value in GREEK:
@@ -605,6 +604,11 @@ class _Parser:
         if braced:
             name = self.subscript(name)
             self.expect("RBRACE", f"'}}' to close \\{accent}{{")
+        return name
+
+    def accented(self):
+        tok = self.next()
+        name = self.accented_name(tok.value)
         if self.peek().kind == "SUB":
             if "_" in name:
                 raise self.error("two subscripts", self.peek())
@@ -1045,21 +1049,7 @@ class _MatrixParser(_Parser):
             return self.subscript(tok.value)
         if tok.kind == "CMD" and tok.value in ACCENTS:
             self.next()
-            braced = self.peek().kind == "LBRACE"
-            if braced:
-                self.next()
-            inner = self.peek()
-            if inner.kind == "LETTER":
-                base = inner.text
-            elif inner.kind == "CMD" and inner.value in GREEK:
-                base = inner.value
-            else:
-                raise self.error(f"\\{tok.value} applies to one letter: \\{tok.value}{{q}}", inner)
-            self.next()
-            name = base + tok.value
-            if braced:
-                name = self.subscript(name)
-                self.expect("RBRACE", f"'}}' to close \\{tok.value}{{")
+            name = self.accented_name(tok.value)
             if self.peek().kind == "SUB" and "_" not in name:
                 name = self.subscript(name)
             return name
