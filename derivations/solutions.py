@@ -22,7 +22,6 @@ from sympy.core.mul import _keep_coeff
 from sympy.polys.matrices import DomainMatrix
 
 from .assignment import Assignment, Cost
-from .errors import InputError
 from .model import State, absolute_map
 
 SIZE_BUDGET = 400  # operations; past this an exact form is shown as decimals in the report
@@ -33,8 +32,8 @@ FACTOR_BUDGET = 30  # operations; past this `tidy` pulls out common factors inst
 class Solution:
     cost: Cost
     W: sp.Matrix      # the weight matrix Q of the cost (on q̈ or on τ)
-    H: sp.Matrix      # Hessian PᵀQP of the cost in q̈
-    f: sp.Matrix      # linear term PᵀQr
+    H: sp.Matrix      # Hessian PᵀQP of the cost in q̈ (exact, not put in display form)
+    f: sp.Matrix      # linear term PᵀQr (likewise: no report shows them)
     qdd: sp.Matrix
     tau: sp.Matrix
     lam: sp.Matrix    # Lagrange multiplier of J q̈ = b
@@ -107,15 +106,13 @@ def solve_many(costs, state: State, b: sp.Matrix, values: dict | None = None) ->
     transcendental = any(isinstance(a, sp.Function) and not a.free_symbols
                          for e in (*state.M, *state.J) for a in sp.preorder_traversal(e))
     symbolic = bool((state.M.free_symbols | state.J.free_symbols | state.h.free_symbols))
+    exact = ([None] * len(costs) if transcendental and symbolic and values
+             else _solve_many(costs, state, b))
     out = []
-    for cost in costs:
-        try:
-            if transcendental and symbolic and values:
-                raise TooLarge
-            out += _solve_many([cost], state, b)
-        except TooLarge:
+    for cost, solution in zip(costs, exact):
+        if solution is None:  # too large exactly in the parameters: exact at their values
             if not values:
-                raise
+                raise TooLarge
             at = {k: v for k, v in values.items()}
             fixed = State(*(getattr(state, f).xreplace(at) for f in State.__dataclass_fields__))
             if transcendental:  # no closed form worth having: 30 significant digits
@@ -124,34 +121,43 @@ def solve_many(costs, state: State, b: sp.Matrix, values: dict | None = None) ->
                 cost.id, cost.kind, cost.rule, cost.weight.xreplace(at), cost.label)
             b_at = b.xreplace(at).evalf(DIGITS) if transcendental else b.xreplace(at)
             (s,) = _solve_many([cost_at], fixed, b_at)
+            if s is None:
+                raise TooLarge
             fields = {**s.__dict__, "cost": cost, "at_values": True}
             if transcendental:
                 fields |= {k: sp.sympify(v).evalf(DIGITS) for k, v in fields.items()
                            if k in ("H", "f", "qdd", "tau", "lam", "value")}
-            out.append(Solution(**fields))
+            solution = Solution(**fields)
+        out.append(solution)
     return out
 
 
-def _solve_many(costs, state: State, b: sp.Matrix) -> list[Solution]:
+def _solve_many(costs, state: State, b: sp.Matrix) -> list[Solution | None]:
+    """Every cost solved exactly, all in one field (M, J, h and b are converted once); None for
+    a cost whose solution is TooLarge."""
     n, m = state.M.rows, state.J.rows
     weights = [weight(c, state) for c in costs]
     M, J, h, rhs_b, *Ws = _domain_matrix(state.M, state.J, state.h, b, *weights)
     K = M.domain
     identity, zero_n = DomainMatrix.eye(n, K), DomainMatrix.zeros((n, 1), K)
-    out = []
+    out: list[Solution | None] = []
     for cost, W_sym, W in zip(costs, weights, Ws):
         P, r = (M, h) if cost.kind == "torque" else (identity, zero_n)
         H = P.transpose() * W * P
         f = P.transpose() * W * r
         KKT = DomainMatrix.vstack(DomainMatrix.hstack(H, -J.transpose()),
                                   DomainMatrix.hstack(J, DomainMatrix.zeros((m, m), K)))
-        z = _lu_solve(KKT, DomainMatrix.vstack(-f, rhs_b))
+        try:
+            z = _lu_solve(KKT, DomainMatrix.vstack(-f, rhs_b))
+        except TooLarge:
+            out.append(None)
+            continue
         qdd = z.extract(range(n), [0])
         lam = z.extract(range(n, n + m), [0])
         tau = M * qdd + h
         x = P * qdd + r
         value = (x.transpose() * W * x).to_Matrix()[0, 0] / 2
-        out.append(Solution(cost=cost, W=W_sym, H=_sympy(H), f=_sympy(f), qdd=_sympy(qdd),
+        out.append(Solution(cost=cost, W=W_sym, H=H.to_Matrix(), f=f.to_Matrix(), qdd=_sympy(qdd),
                             tau=_sympy(tau), lam=_sympy(lam), value=tidy(value)))
     return out
 
