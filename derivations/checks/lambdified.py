@@ -109,11 +109,11 @@ def generic_model(n: int) -> NumericModel:
 
 
 def preload_generic(counts: Sequence[int], workers: int = 1) -> None:
-    """Derive the generic models for these link counts, the largest ones in worker processes.
+    """Derive the generic models for these link counts (the largest in a forked worker process
+    while this one derives the others, when `workers` > 1), and lambdify them here.
 
-    Deriving is the slow part of the random checks (model.derive factors every closed form for
-    display: ~3 s for six links, ~2.3 s for two to five together), so on two cores the six-link
-    model is derived in a forked worker while this process derives the others.
+    Deriving without the display forms takes ~0.1 s for two to six links together; lambdifying
+    them with common subexpressions ~0.3 s, about half of the random checks' time.
     """
     todo = sorted((n for n in set(counts) if n not in _GENERIC), reverse=True)
     remote, local = todo[:max(workers - 1, 0)], todo[max(workers - 1, 0):]

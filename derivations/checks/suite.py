@@ -27,6 +27,7 @@ import functools
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -409,7 +410,7 @@ def _fmt(v) -> str:
 def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
                model: Model | None = None, random_cases: int = 200, seed: int = 0,
                sampled_states: int = 16, minimise_cases: int | None = None,
-               workers: int | None = None) -> list[dict]:
+               workers: int | None = None, stored: Path | None = None) -> list[dict]:
     """Every check for the assignment and for `random_cases` random arms; one dict per check.
 
     robot, values: the assignment's arm and the values of its parameters (exact or float);
@@ -420,22 +421,28 @@ def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
     exercised even when the assignment is at rest). `minimise_cases` bounds how many random
     cases per cost the SLSQP check runs (one scipy call each, ~0.5 ms; None: all). `workers`
     processes derive the random arms' generic models (default: up to 2 of the machine's cores).
+    The random arms are drawn from the seed alone, independently of the assignment's samples;
+    `stored`: a folder where their results are kept and read back (checks.stored), since
+    every assignment's build computes the same ones.
     """
-    rng = np.random.default_rng(seed)
+    own, random_seed = np.random.SeedSequence(seed).spawn(2)
     collector = Collector()
     model = derive(robot) if model is None else model
-    n = model.dof
-    counts = sorted(set(rng.integers(RANDOM_LINKS[0], RANDOM_LINKS[1] + 1, random_cases).tolist())
-                    ) if random_cases else []
-    rng = np.random.default_rng(seed)
-    if counts:
-        preload_generic(counts, workers or min(2, os.cpu_count() or 1))
-
-    _assignment_checks(collector, robot, values, model, n, q, qd, pdd, solutions, rng,
-                       sampled_states)
-    if random_cases:
-        _random_checks(collector, rng, random_cases, minimise_cases)
-    return collector.results()
+    _assignment_checks(collector, robot, values, model, model.dof, q, qd, pdd, solutions,
+                       np.random.default_rng(own), sampled_states)
+    if not random_cases:
+        return collector.results()
+    from . import stored as _stored
+    cache_key = _stored.key(random_cases=random_cases, seed=seed, minimise_cases=minimise_cases)
+    random = _stored.load(cache_key, set(CHECKS), stored) if stored else None
+    if random is None:
+        random_collector = Collector()
+        _random_checks(random_collector, np.random.default_rng(random_seed), random_cases,
+                       minimise_cases, workers or min(2, os.cpu_count() or 1))
+        random = random_collector.results()
+        if stored:
+            _stored.store(cache_key, random, stored)
+    return collector.results() + random
 
 
 def _assignment_checks(collector, robot, values, model, n, q, qd, pdd, solutions, rng,
@@ -485,8 +492,9 @@ def solution_errors(cost: NumericCost, arm: Arm, q, qd, qdd, tau, value) -> dict
             "solution_value": compare(value, mine, floor)}
 
 
-def _random_checks(collector, rng, random_cases, minimise_cases):
+def _random_checks(collector, rng, random_cases, minimise_cases, workers):
     links = rng.integers(RANDOM_LINKS[0], RANDOM_LINKS[1] + 1, random_cases)
+    preload_generic(sorted(set(links.tolist())), workers)
     index = np.arange(random_cases)
     per_count = {n: index[links == n] for n in sorted(set(links.tolist()))}
     share = (random_cases if minimise_cases is None  # SLSQP cases per cost and link count
