@@ -16,6 +16,7 @@ import subprocess
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
@@ -208,13 +209,23 @@ def walk_ast(node, kind: str):
             yield from walk_ast(item, kind)
 
 
+def parse_markdown(markdown_path: Path) -> str:
+    """The Markdown as pandoc's JSON AST: read once, then written in every format."""
+    return run_pandoc(["-f", "markdown", "-t", "json", markdown_path.name],
+                      cwd=markdown_path.parent)
+
+
+def ast_contents(ast_text: str) -> tuple[list[str], list[str]]:
+    """Math TeX snippets and figure paths of a document in pandoc's JSON AST."""
+    blocks = json.loads(ast_text)["blocks"]
+    maths = [c[1] for c in walk_ast(blocks, "Math")]
+    images = [c[2][0] for c in walk_ast(blocks, "Image")]
+    return maths, images
+
+
 def read_markdown(markdown_path: Path) -> tuple[list[str], list[str]]:
     """Math TeX snippets and figure paths of a Markdown file, via pandoc's AST."""
-    ast = json.loads(run_pandoc(["-f", "markdown", "-t", "json", markdown_path.name],
-                                cwd=markdown_path.parent))
-    maths = [c[1] for c in walk_ast(ast["blocks"], "Math")]
-    images = [c[2][0] for c in walk_ast(ast["blocks"], "Image")]
-    return maths, images
+    return ast_contents(parse_markdown(markdown_path))
 
 
 # --------------------------------------------------------------------------- values
@@ -226,9 +237,9 @@ def provenance_line(meta: dict[str, str], edition: str) -> str:
             f" · {lab['source']} {meta['source_sha256'][:12]}")
 
 
-def common_pandoc_args(meta: dict[str, str], edition: str) -> list[str]:
+def common_pandoc_args(meta: dict[str, str], edition: str, reader: str = "json") -> list[str]:
     lab = LABELS[edition]
-    return ["-f", "markdown", "-s", "--number-sections", "--toc", "--toc-depth=2",
+    return ["-f", reader, "-s", "--number-sections", "--toc", "--toc-depth=2",
             "--lua-filter", str(LUA_FILTER), "--resource-path=.",
             "-M", f"title={meta['title']}", "-M", f"date={meta['build_date']}",
             "-M", f"lang={lab['lang']}", "-M", f"toc-title={lab['toc']}",
@@ -345,10 +356,14 @@ def latex_header(meta: dict[str, str], edition: str) -> str:
 
 # --------------------------------------------------------------------------- steps
 
-def markdown_to_typst(markdown_path: Path, meta: dict[str, str], edition: str) -> str:
-    return run_pandoc([*common_pandoc_args(meta, edition), "-t", "typst",
-                       "--template", str(TYPST_TEMPLATE), markdown_path.name],
-                      cwd=markdown_path.parent)
+# The writers read the document's JSON AST (`document`, from parse_markdown) in the Markdown's
+# folder `base`, where its figures are; typst's reads the Markdown itself, so that the PDF, the
+# slowest output, starts at once.
+
+def markdown_to_typst(document: Path, base: Path, meta: dict[str, str], edition: str,
+                      reader: str = "json") -> str:
+    return run_pandoc([*common_pandoc_args(meta, edition, reader), "-t", "typst",
+                       "--template", str(TYPST_TEMPLATE), str(document)], cwd=base)
 
 
 def typst_to_pdf(source: str, root: Path, font_files: list[Path], timestamp: int,
@@ -380,29 +395,33 @@ def svg_to_pdf(svg_path: Path, timestamp: int) -> bytes:
     import typst
     src = (f'#set page(width: auto, height: auto, margin: 0pt)\n'
            f'#image("{svg_path.name}")\n')
-    return typst.compile(src.encode(), root=str(svg_path.parent), ignore_system_fonts=True,
-                         timestamp=timestamp, font_paths=[])
+    try:
+        return typst.compile(src.encode(), root=str(svg_path.parent), ignore_system_fonts=True,
+                             timestamp=timestamp, font_paths=[])
+    except typst.TypstError as exc:
+        raise ToolFailed(f"typst could not convert the figure {svg_path} to PDF for the .tex: "
+                         f"{exc.message}") from exc
 
 
-def markdown_to_html(markdown_path: Path, meta: dict[str, str], edition: str) -> str:
+def markdown_to_html(document: Path, base: Path, meta: dict[str, str], edition: str) -> str:
     with tempfile.TemporaryDirectory(prefix="publish-html-") as tmp:
         header, footer = Path(tmp, "header.html"), Path(tmp, "footer.html")
         header.write_text(html_header(edition), encoding="utf-8")
         footer.write_text(html_footer(meta, edition), encoding="utf-8")
         page = run_pandoc([*common_pandoc_args(meta, edition), "-t", "html5", "--mathml",
                            "--embed-resources", "-H", str(header), "-A", str(footer),
-                           markdown_path.name], cwd=markdown_path.parent)
+                           str(document)], cwd=base)
     return fix_mathml(page)
 
 
-def markdown_to_latex(markdown_path: Path, meta: dict[str, str], edition: str) -> str:
+def markdown_to_latex(document: Path, base: Path, meta: dict[str, str], edition: str) -> str:
     with tempfile.TemporaryDirectory(prefix="publish-tex-") as tmp:
         header = Path(tmp, "header.tex")
         header.write_text(latex_header(meta, edition), encoding="utf-8")
         args = [*common_pandoc_args(meta, edition), "-t", "latex", "-H", str(header),
                 "-V", "geometry:a4paper,margin=2.4cm", "-V", "colorlinks=true",
                 "-V", "linkcolor=blue", "-V", "fontsize=11pt"]
-        return run_pandoc([*args, markdown_path.name], cwd=markdown_path.parent)
+        return run_pandoc([*args, str(document)], cwd=base)
 
 
 def latex_to_pdf(tex: str, figures: dict[str, bytes], timestamp: int) -> bytes:
@@ -455,12 +474,14 @@ def latex_figures(images: list[str], base: Path, timestamp: int) -> dict[str, by
 # --------------------------------------------------------------------------- build
 
 def build(markdown_path: Path, out_dir: Path, stem: str, *, edition: str = "en",
-          metadata: dict, engine: str = "typst",
-          formats: tuple[str, ...] = FORMATS) -> Published:
+          metadata: dict, engine: str = "typst", formats: tuple[str, ...] = FORMATS,
+          figures: Callable[[], object] | None = None) -> Published:
     """Write <stem>.pdf, <stem>.html and <stem>.tex (those in `formats`) into `out_dir`.
 
-    Figures are relative paths under the Markdown's folder. The .tex includes its
-    figures from out_dir/<same relative path> (SVGs as PDFs), which build also writes.
+    Figures are relative paths under the Markdown's folder. `figures`, if given, writes them
+    there: it runs while pandoc converts the text to typst and LaTeX (which only name the
+    figures), and before the steps that read them. The .tex includes its figures from
+    out_dir/<same relative path> (SVGs as PDFs), which build also writes.
     Returns the paths by format; `.seconds` has the time of each step.
     """
     markdown_path = Path(markdown_path).resolve()
@@ -488,56 +509,69 @@ def build(markdown_path: Path, out_dir: Path, stem: str, *, edition: str = "en",
     seconds: dict[str, float] = {}
     paths: dict[str, Path] = {}
 
-    t0 = time.perf_counter()
-    maths, images = read_markdown(markdown_path)
-    problems = lint_math(maths)
-    if problems:
-        raise PublishError(f"{markdown_path.name}: math that pandoc converts silently "
-                           "wrong:\n  " + "\n  ".join(map(str, problems)))
     # Fail before any slow step when a needed tool is absent.
     fonts = find_cjk_fonts() if edition == "zh" and "pdf" in formats and engine == "typst" else []
     if "pdf" in formats and engine == "xelatex":
         find_xelatex()
-    seconds["check"] = time.perf_counter() - t0
 
-    # The HTML depends on nothing else: convert it (a pandoc process) while the rest is made.
-    html_job = None
-    if "html" in formats:
-        def html_step() -> tuple[str, float]:
+    def timed(step: str, convert: Callable[..., str], document: Path, **kwargs) -> Callable[[], str]:
+        def run() -> str:
             t = time.perf_counter()
-            return markdown_to_html(markdown_path, meta, edition), time.perf_counter() - t
-        pool = ThreadPoolExecutor(max_workers=1)
-        html_job = pool.submit(html_step)
-        pool.shutdown(wait=False)
+            text = convert(document, base, meta, edition, **kwargs)
+            seconds[step] = time.perf_counter() - t
+            return text
+        return run
 
-    tex = None
-    if "tex" in formats or ("pdf" in formats and engine == "xelatex"):
+    want_tex = "tex" in formats or ("pdf" in formats and engine == "xelatex")
+    with tempfile.TemporaryDirectory(prefix="publish-ast-") as tmp, \
+            ThreadPoolExecutor(max_workers=3) as pool:
+        # pandoc runs in processes of its own: the conversions overlap each other and the figures
+        typst_job = (pool.submit(timed("pdf", markdown_to_typst, markdown_path, reader="markdown"))
+                     if "pdf" in formats and engine == "typst" else None)
         t0 = time.perf_counter()
-        tex = markdown_to_latex(markdown_path, meta, edition)
-        figures = latex_figures(images, base, timestamp)
-        if "tex" in formats:
-            for rel, data in figures.items():
-                (out_dir / rel).parent.mkdir(parents=True, exist_ok=True)
-                (out_dir / rel).write_bytes(data)
-            paths["tex"] = out_dir / f"{stem}.tex"
-            paths["tex"].write_text(tex, encoding="utf-8")
-        seconds["tex"] = time.perf_counter() - t0
+        document = parse_markdown(markdown_path)
+        maths, images = ast_contents(document)
+        problems = lint_math(maths)
+        if problems:
+            raise PublishError(f"{markdown_path.name}: math that pandoc converts silently "
+                               "wrong:\n  " + "\n  ".join(map(str, problems)))
+        seconds["check"] = time.perf_counter() - t0
+        ast_path = Path(tmp, "document.json")
+        ast_path.write_text(document, encoding="utf-8")
+        tex_job = pool.submit(timed("tex", markdown_to_latex, ast_path)) if want_tex else None
+        if figures is not None:
+            t0 = time.perf_counter()
+            figures()
+            seconds["figures"] = time.perf_counter() - t0
+        html_job = (pool.submit(timed("html", markdown_to_html, ast_path))
+                    if "html" in formats else None)
 
-    if "pdf" in formats:
-        t0 = time.perf_counter()
-        if engine == "typst":
-            pdf = typst_to_pdf(markdown_to_typst(markdown_path, meta, edition), base, fonts,
-                               timestamp, typst_inputs(meta, edition))
-        else:
-            pdf = latex_to_pdf(tex, figures, timestamp)
-        paths["pdf"] = out_dir / f"{stem}.pdf"
-        paths["pdf"].write_bytes(pdf)
-        seconds["pdf"] = time.perf_counter() - t0
+        if tex_job is not None:
+            tex = tex_job.result()
+            t0 = time.perf_counter()
+            pictures = latex_figures(images, base, timestamp)
+            if "tex" in formats:
+                for rel, data in pictures.items():
+                    (out_dir / rel).parent.mkdir(parents=True, exist_ok=True)
+                    (out_dir / rel).write_bytes(data)
+                paths["tex"] = out_dir / f"{stem}.tex"
+                paths["tex"].write_text(tex, encoding="utf-8")
+            seconds["tex"] += time.perf_counter() - t0
 
-    if html_job is not None:
-        page, seconds["html"] = html_job.result()  # re-raises the conversion's error
-        paths["html"] = out_dir / f"{stem}.html"
-        paths["html"].write_text(page, encoding="utf-8")
+        if "pdf" in formats:
+            t0 = time.perf_counter()
+            if engine == "typst":
+                pdf = typst_to_pdf(typst_job.result(), base, fonts, timestamp,
+                                   typst_inputs(meta, edition))
+            else:
+                pdf = latex_to_pdf(tex, pictures, timestamp)
+            paths["pdf"] = out_dir / f"{stem}.pdf"
+            paths["pdf"].write_bytes(pdf)
+            seconds["pdf"] = seconds.get("pdf", 0.0) + time.perf_counter() - t0
+
+        if html_job is not None:
+            paths["html"] = out_dir / f"{stem}.html"
+            paths["html"].write_text(html_job.result(), encoding="utf-8")
 
     return Published({k: paths[k] for k in FORMATS if k in paths}, seconds)
 
