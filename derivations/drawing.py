@@ -1,0 +1,111 @@
+"""Drawing a report's figures, here or in worker processes.
+
+A figure is a Job: which drawing function, its arguments (plain data: lists, dicts, numbers) and
+the file it writes, so that it can be sent to another process. matplotlib draws one figure at a
+time per process, and the figures are independent, so a report's figures are drawn by a pool of
+forked processes beside the text's conversion. A pool started at the beginning of a build
+imports matplotlib in its processes while the build derives, so the building process never
+imports it at all.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import time
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+# kind -> (module in this package, function); each function takes (*args, path, **kwargs)
+KINDS = {
+    "arm": ("figures", "arm_figure"),
+    "bars": ("figures", "bars_figure"),
+    "placeholder": ("figures", "placeholder_figure"),
+    "joint_velocity": ("trajectory_figures", "joint_velocity_figure"),
+    "torque_norm": ("trajectory_figures", "torque_norm_figure"),
+    "tracking_error": ("trajectory_figures", "tracking_error_figure"),
+    "arm_strip": ("trajectory_figures", "arm_strip_figure"),
+}
+
+
+@dataclass(frozen=True)
+class Job:
+    kind: str
+    args: tuple
+    path: Path
+    kwargs: dict[str, Any] = field(default_factory=dict)
+
+
+def draw(job: Job) -> Path:
+    """Write one figure."""
+    module, name = KINDS[job.kind]
+    function = getattr(importlib.import_module(f"{__package__}.{module}"), name)
+    return function(*job.args, job.path, **job.kwargs)
+
+
+def warm_up() -> None:
+    """A worker's initializer: import the drawing modules and draw one small figure, which
+    loads the fonts and builds matplotlib's mathtext parser, while the build derives."""
+    import tempfile
+    for module in sorted({m for m, _ in KINDS.values()}):
+        importlib.import_module(f"{__package__}.{module}")
+    with tempfile.TemporaryDirectory(prefix="figures-warm-up-") as tmp:
+        draw(Job("bars", (["q̈1"], {"warm-up": [1.0]}), Path(tmp) / "warm-up.svg",
+                 {"ylabel": "q̈ (rad/s²)"}))
+
+
+def pool(figures: int = 2) -> ProcessPoolExecutor | None:
+    """Processes that draw figures, forked now, so call it before starting any thread; None
+    where there is one core or no fork. One process for a few figures (the building process
+    keeps the other core for the text's conversion), two for more (`figures` expected)."""
+    if (os.cpu_count() or 1) < 2:
+        return None
+    workers = 1 if figures <= SMALL else 2
+    import multiprocessing
+    try:
+        executor = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
+                                       initializer=warm_up)
+        executor.submit(os.getpid)  # forks every worker now, before any thread exists
+    except (OSError, ValueError):
+        return None
+    return executor
+
+
+SMALL = 3  # figures one worker draws in about the time pandoc takes to convert the text
+
+
+class Drawing:
+    """Figures being drawn: in `executor`'s processes from now on, or here when wait() is
+    called if there is no executor."""
+
+    def __init__(self, jobs: dict[str, Job], executor: ProcessPoolExecutor | None = None):
+        self.jobs, self.executor = jobs, executor
+        self.started, self.seconds = time.perf_counter(), 0.0
+        self.futures: list[Future] = ([executor.submit(draw, job) for job in jobs.values()]
+                                      if executor is not None else [])
+
+    def wait(self) -> None:
+        """Return when every figure is written; re-raise the first failure."""
+        if self.executor is None:
+            for job in self.jobs.values():
+                draw(job)
+        else:
+            try:
+                for future in self.futures:
+                    future.result()
+            except BaseException:
+                self.stop()
+                raise
+        self.seconds = time.perf_counter() - self.started
+
+    def stop(self) -> None:
+        """Cancel the figures not started, and wait for those being drawn (they write files)."""
+        for future in self.futures:
+            future.cancel()
+        for future in self.futures:
+            if not future.cancelled():
+                try:
+                    future.exception()
+                except BaseException:  # noqa: BLE001 - only waiting for it to end
+                    pass
