@@ -43,8 +43,9 @@ $(OUT)/results.json: $(ASSIGNMENT) $(CLAIMS) $(SOURCES) $(STAMP)
 
 report: $(OUT)/$(STEM).pdf
 
-$(OUT)/$(STEM).pdf: $(OUT)/results.json $(TEMPLATES) $(SOURCES)
-	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE)
+# One process: results.json (reused when it was made from the same inputs), figures, report.
+$(OUT)/$(STEM).pdf: $(ASSIGNMENT) $(CLAIMS) $(TEMPLATES) $(SOURCES) $(STAMP)
+	$(PY) -m derivations build $(ASSIGNMENT) --out $(OUT) --random-cases $(RANDOM_CASES) $(if $(CLAIMS),--claims $(CLAIMS)) --edition $(EDITION) --engine $(ENGINE)
 
 pdf html: $(OUT)/results.json
 	$(PY) -m derivations report $< --out $(OUT) --edition $(EDITION) --engine $(ENGINE) --formats $@

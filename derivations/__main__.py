@@ -2,73 +2,56 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-import time
 from pathlib import Path
 
 from .errors import BuildFailed, InputError
 
 
-def _results(args) -> int:
-    from .assignment import load
-    from .derive import derivation
-    from .files import write_atomic
-    from .results import dumps, to_json
-    from .version import code_version
+def _log(line: str) -> None:
+    print(line, flush=True)
 
-    start = time.perf_counter()
-    d = derivation(load(args.assignment))
-    print(f"derive  {time.perf_counter() - start:6.2f} s", flush=True)
-    from .solutions import NEAR_SINGULAR, condition_number
-    cond = condition_number(d.state, d.assignment.values)
-    if cond is not None and cond > NEAR_SINGULAR:
-        a = d.assignment
-        print(f"warning: {a.source}:{a.lines.get('state.q', '?')}: state.q: the pose is close to "
-              f"singular: cond(J) = {cond:.3g} > {NEAR_SINGULAR:g}; the solutions stand, but "
-              f"small changes of p̈ change q̈ and τ a lot", file=sys.stderr)
-    checks = None
-    if args.random_cases >= 0:
-        from .checks import require_passed, run_checks
-        start = time.perf_counter()
-        a = d.assignment
-        values = {s: a.values.get(s, 1) for s in a.symbols.values()}
-        checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
-                                           model=d.model, random_cases=args.random_cases))
-        print(f"checks  {time.perf_counter() - start:6.2f} s  {len(checks)} checks passed",
-              flush=True)
-    claims = None
-    if args.claims:
-        from .claims import judge_json
-        start = time.perf_counter()
-        claims = judge_json(args.claims, d)
-        print(f"claims  {time.perf_counter() - start:6.2f} s  {len(claims)} claims judged",
-              flush=True)
-    motion, series = None, None
-    if d.assignment.trajectory is not None and not args.no_motion:
-        from .trajectory import report_data
-        start = time.perf_counter()
-        motion, series = report_data(d.assignment, d.model)
-        print(f"motion  {time.perf_counter() - start:6.2f} s  {len(motion['summary'])} costs "
-              f"simulated", flush=True)
-    out = Path(args.out)
-    if series is not None:
-        write_atomic(out / "trajectory.json", json.dumps(series) + "\n")
-    write_atomic(out / "results.json",
-                 dumps(to_json(d, code_version=code_version(), checks=checks, claims=claims,
-                               random_arms=max(args.random_cases, 0), trajectory=motion)))
-    print(f"results          {out / 'results.json'}")
+
+def _results(args) -> int:
+    from .build import inputs_digest, results
+    assignment, claims = Path(args.assignment), Path(args.claims) if args.claims else None
+    digest = inputs_digest(assignment, claims=claims, random_cases=args.random_cases,
+                           no_motion=args.no_motion)  # lets `build` reuse this results.json
+    results(assignment, Path(args.out), random_cases=args.random_cases, claims=claims,
+            no_motion=args.no_motion, digest=digest, log=_log)
+    return 0
+
+
+def _editions(value: str) -> tuple[str, ...]:
+    editions = tuple(value.split(","))
+    for edition in editions:
+        if edition not in ("en", "zh"):
+            raise InputError(f"unknown edition {edition!r}", key="--edition",
+                             accepted="en, zh, or en,zh")
+    return editions
+
+
+def _build(args) -> int:
+    from .build import build
+    from .publish import PublishError
+    try:
+        built = build(Path(args.assignment), Path(args.out), editions=_editions(args.edition),
+                      random_cases=args.random_cases, claims=args.claims,
+                      no_motion=args.no_motion, engine=args.engine,
+                      formats=tuple(args.formats.split(",")), log=_log)
+    except PublishError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for outputs in built.values():
+        for path in outputs.values():
+            print(f"wrote            {path}")
     return 0
 
 
 def _report(args) -> int:
     from .publish import PublishError
     from .report import build
-    editions = args.edition.split(",")
-    for edition in editions:
-        if edition not in ("en", "zh"):
-            raise InputError(f"unknown edition {edition!r}", key="--edition", accepted="en, zh, or en,zh")
-    for edition in editions:
+    for edition in _editions(args.edition):
         try:
             outputs = build(Path(args.results), Path(args.out), edition=edition,
                             engine=args.engine, formats=tuple(args.formats.split(",")))
@@ -103,22 +86,35 @@ def _new(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="derivations", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
+    def derivation_options(p):
+        p.add_argument("assignment", help="the assignment file (YAML)")
+        p.add_argument("--random-cases", type=int, default=200, metavar="N",
+                       help="random arms for the numeric checks (default 200; -1 skips the "
+                            "checks)")
+        p.add_argument("--claims", help="a claims file to judge against the computation")
+        p.add_argument("--no-motion", action="store_true",
+                       help="skip the simulation of the assignment's trajectory")
+
+    def report_options(p):
+        p.add_argument("--edition", default="en", help="en, zh, or several: en,zh")
+        p.add_argument("--engine", default="typst", choices=("typst", "xelatex"))
+        p.add_argument("--formats", default="pdf,html,tex", help="comma-separated: pdf,html,tex")
+
     p = sub.add_parser("results", help="derive everything and write results.json")
-    p.add_argument("assignment", help="the assignment file (YAML)")
+    derivation_options(p)
     p.add_argument("--out", required=True, help="folder for results.json")
-    p.add_argument("--random-cases", type=int, default=200, metavar="N",
-                   help="random arms for the numeric checks (default 200; -1 skips the checks)")
-    p.add_argument("--claims", help="a claims file to judge against the computation")
-    p.add_argument("--no-motion", action="store_true",
-                   help="skip the simulation of the assignment's trajectory")
     p.set_defaults(run=_results)
     p = sub.add_parser("report", help="render results.json to Markdown, PDF, HTML and LaTeX")
     p.add_argument("results", help="a results.json written by the results command")
     p.add_argument("--out", required=True, help="the report folder")
-    p.add_argument("--edition", default="en", help="en, zh, or several: en,zh")
-    p.add_argument("--engine", default="typst", choices=("typst", "xelatex"))
-    p.add_argument("--formats", default="pdf,html,tex", help="comma-separated: pdf,html,tex")
+    report_options(p)
     p.set_defaults(run=_report)
+    p = sub.add_parser("build", help="results and report in one process; results.json is "
+                                     "reused when it was made from the same inputs")
+    derivation_options(p)
+    p.add_argument("--out", required=True, help="the report folder")
+    report_options(p)
+    p.set_defaults(run=_build)
     p = sub.add_parser("check", help="judge a submission's claims against the computation")
     p.add_argument("claims", help="the claims file (YAML)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
@@ -144,4 +140,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    import gc
+    # A derivation makes millions of short-lived sympy objects and few cycles: collecting less
+    # often saves ~5 % of a build, and freezing what is left skips the collection at exit
+    # (~0.2 s). Only for the command: a caller of main() keeps its own collector settings.
+    gc.set_threshold(50_000, 20, 20)
+    code = main()
+    gc.freeze()
+    sys.exit(code)

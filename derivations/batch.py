@@ -9,7 +9,6 @@ import argparse
 import difflib
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -53,7 +52,7 @@ def environment() -> dict[str, str]:
 
 
 def build(path: Path, out_root: Path, *, editions=EDITIONS, random_cases: int = 200) -> Outcome:
-    """results, then the report in each edition, into out_root/<name>/."""
+    """results, then the report in each edition, into out_root/<name>/, in one process."""
     start = time.perf_counter()
     rel = os.path.relpath(path, ROOT) if Path(path).resolve().is_relative_to(ROOT) else str(path)
     try:
@@ -63,18 +62,15 @@ def build(path: Path, out_root: Path, *, editions=EDITIONS, random_cases: int = 
     out = Path(out_root) / name
     outcome = Outcome(Path(rel), name, out)
     claims = Path(path).with_name(f"{name}_claims.yaml")
-    commands = [["results", rel, "--out", str(out), "--random-cases", str(random_cases)]
-                + (["--claims", os.path.relpath(claims, ROOT)] if claims.is_file() else [])]
-    commands.append(["report", str(out / "results.json"), "--out", str(out),
-                     "--edition", ",".join(editions)])
-    for args in commands:
-        done = subprocess.run([sys.executable, "-m", "derivations", *args], cwd=ROOT,
-                              capture_output=True, text=True, env=environment())
-        outcome.steps.append(f"{args[0]} {args[-1] if args[0] == 'report' else ''}".strip())
-        if done.returncode != 0:
-            lines = (done.stderr or done.stdout).strip().splitlines()
-            outcome.ok, outcome.message = False, lines[-1] if lines else f"exit {done.returncode}"
-            break
+    args = (["build", rel, "--out", str(out), "--random-cases", str(random_cases),
+             "--edition", ",".join(editions)]
+            + (["--claims", os.path.relpath(claims, ROOT)] if claims.is_file() else []))
+    done = subprocess.run([sys.executable, "-m", "derivations", *args], cwd=ROOT,
+                          capture_output=True, text=True, env=environment())
+    outcome.steps.append(f"build {','.join(editions)}")
+    if done.returncode != 0:
+        lines = (done.stderr or done.stdout).strip().splitlines()
+        outcome.ok, outcome.message = False, lines[-1] if lines else f"exit {done.returncode}"
     outcome.seconds = time.perf_counter() - start
     return outcome
 

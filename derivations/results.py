@@ -119,6 +119,13 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
                   "condition_number": condition_number(d.state, values)},
         "solutions": solutions,
     }
+    return extend(out, checks=checks, claims=claims, random_arms=random_arms,
+                  trajectory=trajectory)
+
+
+def extend(out: dict[str, Any], *, checks: list | None = None, claims: list | None = None,
+           random_arms: int = 0, trajectory: dict | None = None) -> dict[str, Any]:
+    """`out` with the checks, the judged claims and the motion summary, those given."""
     if checks is not None:
         from .checks.suite import RANDOM_LINKS
         out["checks"] = checks

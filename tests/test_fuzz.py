@@ -1,5 +1,4 @@
 """Fuzzing the readers: any input loads or fails with InputError (LatexError), never anything else."""
-import string
 import tempfile
 from pathlib import Path
 

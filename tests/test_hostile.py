@@ -34,7 +34,7 @@ def canaries(folder: Path) -> list[str]:
             f"open('{c}3', 'w')",
             f"exec(\"open('{c}4', 'w')\")",
             f"eval(\"__import__('os').system('touch {c}5')\")",
-            f"[c for c in ().__class__.__base__.__subclasses__()]",
+            "[c for c in ().__class__.__base__.__subclasses__()]",
             f"(lambda: __import__('os').system('touch {c}6'))()",
             f"sin.__globals__['__builtins__']['open']('{c}7', 'w')",
             f"Symbol('x') + open('{c}8', 'w')"]

@@ -1,0 +1,175 @@
+"""One build in one process: an assignment to results.json, then to the report in each edition.
+
+`results` and `report` are also separate commands (make results, re-rendering a results.json);
+`build` runs both with one start of Python, one import of sympy and matplotlib. It re-derives
+only when results.json was made from other inputs: the file records a digest of everything it
+depends on (the assignment's and the claims' bytes, the options, the derivation code and the
+libraries' versions), so after a template edit the build re-renders without deriving, and any
+change to the inputs gives a new digest.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
+
+from .assignment import Assignment, load
+from .errors import InputError
+from .files import remove_stale, write_atomic
+
+PACKAGE = Path(__file__).resolve().parent
+LIBRARIES = ("sympy", "numpy", "scipy", "PyYAML")
+DIGEST_KEY = "inputs_sha256"  # in results.json
+STORED_CHECKS = PACKAGE.parent / ".cache" / "checks"  # the random arms' results (checks.stored)
+
+
+def inputs_digest(assignment: Path, *, claims: Path | None, random_cases: int,
+                  no_motion: bool) -> str:
+    """sha256 of everything results.json is computed from."""
+    from .version import code_version
+    digest = hashlib.sha256()
+
+    def part(label: str, data: bytes) -> None:
+        digest.update(label.encode() + b"\0" + hashlib.sha256(data).digest())
+
+    for label, path in (("assignment", assignment), ("claims", claims)):
+        try:
+            part(label, b"-" if path is None else Path(path).read_bytes())
+        except OSError as exc:
+            raise InputError(f"cannot read the {label} file: {exc.strerror}", file=str(path),
+                             accepted=f"a readable {label} file (YAML)") from None
+    # results.json names the files by their path from the working folder
+    part("paths", json.dumps([os.path.relpath(os.path.abspath(p)) if p else None
+                              for p in (assignment, claims)]).encode())
+    part("options", json.dumps({"random_cases": random_cases, "no_motion": no_motion}).encode())
+    part("versions", json.dumps([code_version(), sys.version]
+                                + [metadata.version(lib) for lib in LIBRARIES]).encode())
+    for source in sorted(PACKAGE.rglob("*.py")):
+        part(str(source.relative_to(PACKAGE)), source.read_bytes())
+    return digest.hexdigest()
+
+
+def up_to_date(out: Path, digest: str) -> bool:
+    """Whether out/results.json (and its motion, if it has one) was computed from `digest`."""
+    try:
+        results = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    if not isinstance(results, dict) or results.get(DIGEST_KEY) != digest:
+        return False
+    return "trajectory" not in results or (out / "trajectory.json").is_file()
+
+
+def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200,
+            claims: Path | None = None, no_motion: bool = False, digest: str | None = None,
+            check_workers: int | None = None, figures: Callable | None = None,
+            log=print) -> Path:
+    """Derive, simulate the motion, check, judge the claims; write out/results.json.
+
+    figures(data, series), if given, is called as soon as what the figures show is known (the
+    results without the checks and claims, and the motion's series), so that they can be drawn
+    while the checks run."""
+    from .derive import derivation
+    from .results import dumps, extend, to_json
+    from .solutions import NEAR_SINGULAR, condition_number
+    from .version import code_version
+
+    start = time.perf_counter()
+    d = derivation(assignment if isinstance(assignment, Assignment) else load(assignment))
+    log(f"derive  {time.perf_counter() - start:6.2f} s")
+    a = d.assignment
+    cond = condition_number(d.state, a.values)
+    if cond is not None and cond > NEAR_SINGULAR:
+        print(f"warning: {a.source}:{a.lines.get('state.q', '?')}: state.q: the pose is close to "
+              f"singular: cond(J) = {cond:.3g} > {NEAR_SINGULAR:g}; the solutions stand, but "
+              f"small changes of p̈ change q̈ and τ a lot", file=sys.stderr)
+    motion, series = None, None
+    if a.trajectory is not None and not no_motion:
+        from .trajectory import report_data
+        start = time.perf_counter()
+        motion, series = report_data(a, d.model)
+        log(f"motion  {time.perf_counter() - start:6.2f} s  {len(motion['summary'])} costs "
+            f"simulated")
+    data = to_json(d, code_version=code_version())
+    if figures is not None:
+        figures(json.loads(dumps(data)), None if series is None else json.loads(json.dumps(series)))
+    checks = None
+    if random_cases >= 0:
+        from .checks import require_passed, run_checks
+        start = time.perf_counter()
+        values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+        checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
+                                           model=d.model, random_cases=random_cases,
+                                           workers=check_workers, stored=STORED_CHECKS))
+        log(f"checks  {time.perf_counter() - start:6.2f} s  {len(checks)} checks passed")
+    judged = None
+    if claims:
+        from .claims import judge_json
+        start = time.perf_counter()
+        judged = judge_json(claims, d)
+        log(f"claims  {time.perf_counter() - start:6.2f} s  {len(judged)} claims judged")
+    data = extend(data, checks=checks, claims=judged, random_arms=max(random_cases, 0),
+                  trajectory=motion)
+    if digest is not None:
+        data[DIGEST_KEY] = digest
+    out = Path(out)
+    if series is not None:
+        write_atomic(out / "trajectory.json", json.dumps(series) + "\n")
+    write_atomic(out / "results.json", dumps(data))
+    log(f"results          {out / 'results.json'}")
+    return out / "results.json"
+
+
+def build(assignment: Path, out: Path, *, editions: tuple[str, ...] = ("en",),
+          random_cases: int = 200, claims: Path | None = None, no_motion: bool = False,
+          engine: str = "typst", formats: tuple[str, ...] = ("pdf", "html", "tex"),
+          log=print) -> dict[str, dict[str, Path]]:
+    """results.json (reused when made from the same inputs), then the report per edition.
+
+    The figures are drawn in worker processes, forked before anything else so that they import
+    matplotlib while this process derives; they start drawing as soon as the results they show
+    are known, and the checks and claims are done meanwhile."""
+    import shutil
+    import tempfile
+
+    from . import drawing, report
+    out = Path(out)
+    digest = inputs_digest(Path(assignment), claims=Path(claims) if claims else None,
+                           random_cases=random_cases, no_motion=no_motion)
+    reuse = up_to_date(out, digest)
+    if reuse:
+        motion = "trajectory" in json.loads((out / "results.json").read_text(encoding="utf-8"))
+    else:
+        a = load(assignment)
+        motion = a.trajectory is not None and not no_motion
+    # Forked before any thread starts; the checks then fork nothing more (check_workers=1).
+    executor = drawing.pool(len(report.STILL) + (len(report.MOTION) if motion else 0))
+    prepared: list[report.Prepared] = []
+
+    def figures(data: dict, series: dict | None) -> None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale(out.parent, f".{out.name}.figures-")  # what a killed build left
+        folder = Path(tempfile.mkdtemp(prefix=f".{out.name}.figures-", dir=out.parent))
+        prepared.append(report.prepare_figures(data, series, folder, executor))
+
+    try:
+        if reuse:
+            log(f"results          {out / 'results.json'}  (inputs unchanged, reused)")
+        else:
+            results(a, out, random_cases=random_cases, claims=claims, no_motion=no_motion,
+                    digest=digest, check_workers=1, figures=figures, log=log)
+        return {edition: report.build(out / "results.json", out, edition=edition,
+                                      engine=engine, formats=formats, executor=executor,
+                                      prepared=prepared[0] if prepared else None, log=log)
+                for edition in editions}
+    finally:
+        for p in prepared:
+            p.drawing.stop()
+            shutil.rmtree(p.folder, ignore_errors=True)
+        if executor is not None:
+            executor.shutdown(cancel_futures=True)

@@ -1,0 +1,248 @@
+"""`derivations build`: one process, results.json reused only when made from the same inputs,
+figures drawn in worker processes identical to those drawn here."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derivations import build, drawing, publish, report
+from derivations.checks import run_checks, stored
+from tests.conftest import HOMEWORK, ROOT
+
+MOVING = ROOT / "data" / "homework_moving.yaml"
+
+
+def run_build(assignment: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
+    done = subprocess.run([sys.executable, "-m", "derivations", "build", str(assignment),
+                           "--out", str(out), "--random-cases", "10", *extra], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return done
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """The moving homework built once; a copy of its assignment file to edit."""
+    folder = tmp_path_factory.mktemp("build")
+    assignment = folder / "moving.yaml"
+    shutil.copy(MOVING, assignment)
+    run_build(assignment, folder / "out")
+    return assignment, folder / "out"
+
+
+def test_build_writes_results_and_every_format(built):
+    _, out = built
+    results = json.loads((out / "results.json").read_text())
+    assert results[build.DIGEST_KEY] and results["checks"]
+    for suffix in ("md", "pdf", "html", "tex"):
+        assert (out / f"homework_moving.{suffix}").stat().st_size > 1000
+    assert json.loads((out / "figures" / report.FIGURE_KEY).read_text())["figures"] == {
+        "arm": "figures/arm.svg", "qdd": "figures/qdd.svg", "tau": "figures/tau.svg"}
+
+
+def test_unchanged_inputs_reuse_results_json(built):
+    assignment, out = built
+    before = (out / "results.json").stat().st_mtime_ns
+    done = run_build(assignment, out)
+    assert "inputs unchanged, reused" in done.stdout and "derive" not in done.stdout
+    assert (out / "results.json").stat().st_mtime_ns == before
+    assert "(3 figures, unchanged, reused)" in done.stdout
+
+
+def test_other_options_or_an_edited_assignment_derive_again(built, tmp_path):
+    assignment, out = built
+    edited = tmp_path / "moving.yaml"
+    shutil.copy(out / "results.json", tmp_path / "saved.json")
+    edited.write_text(assignment.read_text().replace("pdd: [-1, 0]", "pdd: [-1, 1]"))
+    target = tmp_path / "out"
+    shutil.copytree(out, target)
+    done = run_build(edited, target)
+    assert "derive" in done.stdout and "reused)" not in done.stdout.split("figures")[0]
+    pdd = json.loads((target / "results.json").read_text())["state"]["pdd"]
+    assert [e["value"] for e in pdd] == [-1.0, 1.0]
+    done = run_build(edited, target, "--random-cases", "-1")
+    assert "derive" in done.stdout
+    assert "checks" not in json.loads((target / "results.json").read_text())
+
+
+def test_the_digest_follows_every_input(tmp_path, monkeypatch):
+    assignment = tmp_path / "a.yaml"
+    shutil.copy(MOVING, assignment)
+    claims = tmp_path / "c.yaml"
+    claims.write_text("claims: []\n")
+    base = dict(claims=None, random_cases=10, no_motion=False)
+    first = build.inputs_digest(assignment, **base)
+    assert build.inputs_digest(assignment, **base) == first
+    assert build.inputs_digest(assignment, **{**base, "claims": claims}) != first
+    assert build.inputs_digest(assignment, **{**base, "random_cases": 11}) != first
+    assert build.inputs_digest(assignment, **{**base, "no_motion": True}) != first
+    assignment.write_text(assignment.read_text() + "\n# a comment\n")
+    assert build.inputs_digest(assignment, **base) != first
+    second = build.inputs_digest(assignment, **base)
+    package = tmp_path / "package"  # the same code, one line changed
+    shutil.copytree(build.PACKAGE, package, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(build, "PACKAGE", package)
+    assert build.inputs_digest(assignment, **base) == second
+    (package / "solutions.py").write_text((package / "solutions.py").read_text() + "\n# x\n")
+    assert build.inputs_digest(assignment, **base) != second
+
+
+def test_a_results_json_without_its_motion_is_not_reused(tmp_path):
+    (tmp_path / "results.json").write_text(json.dumps({build.DIGEST_KEY: "d",
+                                                        "trajectory": {}}))
+    assert not build.up_to_date(tmp_path, "d")
+    (tmp_path / "trajectory.json").write_text("{}")
+    assert build.up_to_date(tmp_path, "d") and not build.up_to_date(tmp_path, "e")
+
+
+# --- figures ---------------------------------------------------------------------------------
+
+def test_worker_processes_draw_the_same_bytes(built, tmp_path):
+    _, out = built
+    results = json.loads((out / "results.json").read_text())
+    here = tmp_path / "here"
+    paths = report.draw_figures(results, here)
+    executor = drawing.pool(4)  # four figures or more: two processes
+    try:
+        jobs = report.figure_jobs(results, tmp_path / "there")
+        (tmp_path / "there").mkdir()
+        drawing.Drawing(jobs, executor).wait()
+    finally:
+        executor.shutdown()
+    assert set(paths) == set(jobs) == {"arm", "qdd", "tau"}
+    for job in jobs.values():
+        assert job.path.read_bytes() == (here / job.path.name).read_bytes(), job.path.name
+
+
+def test_a_failing_figure_is_reported_by_wait(tmp_path):
+    executor = drawing.pool(4)
+    try:
+        jobs = {"bad": drawing.Job("bars", (["q1"], {"c": [1.0, 2.0]}), tmp_path / "bad.svg",
+                                   {"ylabel": "q"}),
+                "ok": drawing.Job("placeholder", ("no values",), tmp_path / "ok.svg")}
+        with pytest.raises(ValueError):
+            drawing.Drawing(jobs, executor).wait()
+    finally:
+        executor.shutdown()
+    with pytest.raises(ValueError):
+        drawing.Drawing(jobs).wait()
+
+
+def test_the_figure_key_follows_what_the_figures_show(built, tmp_path):
+    _, out = built
+    results = json.loads((out / "results.json").read_text())
+    key = report.figure_key(report.figure_jobs(results, tmp_path))
+    results["checks"] = []  # the figures do not show the checks
+    assert report.figure_key(report.figure_jobs(results, tmp_path / "elsewhere")) == key
+    results["solutions"]["joint"]["qdd"][0]["value"] += 1e-9
+    assert report.figure_key(report.figure_jobs(results, tmp_path)) != key
+
+
+def test_publish_draws_the_figures_before_anything_reads_them(tmp_path):
+    """pandoc fails on a missing image in the HTML; the callback writes it first."""
+    md = tmp_path / "r.md"
+    md.write_text("---\ntitle: t\n---\n\n# A\n\n![An arm](figures/a.svg)\n\n$x^2$\n")
+    meta = {"title": "t", "source_sha256": publish.sha256_file(md), "assignment": "a",
+            "code_version": "c", "build_date": "2026-01-01"}
+    calls = []
+
+    def figures():
+        calls.append("drawn")
+        drawing.draw(drawing.Job("placeholder", ("x",), tmp_path / "figures" / "a.svg"))
+    done = publish.build(md, tmp_path, "r", metadata=meta, figures=figures)
+    assert calls == ["drawn"]
+    assert "data:image/svg+xml;base64," in done["html"].read_text()
+    assert done["pdf"].read_bytes().startswith(b"%PDF")
+    with pytest.raises(publish.ToolFailed):  # without the callback the image is missing
+        (tmp_path / "figures" / "a.svg").unlink()
+        publish.build(md, tmp_path, "r", metadata=meta)
+
+
+# --- the random arms' results, stored ----------------------------------------------------------
+
+@pytest.fixture
+def homework_case():
+    from derivations.assignment import load
+    from derivations.derive import derivation
+    d = derivation(load(HOMEWORK))
+    a = d.assignment
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    return dict(robot=a.robot, values=values, q=a.q, qd=a.qd, pdd=a.pdd,
+                solutions=d.solutions, model=d.model)
+
+
+def checks_of(case, **kw):
+    return run_checks(case["robot"], case["values"], case["q"], case["qd"], case["pdd"],
+                      case["solutions"], model=case["model"], random_cases=12, **kw)
+
+
+def test_stored_random_results_are_read_back(homework_case, tmp_path, monkeypatch):
+    first = checks_of(homework_case, stored=tmp_path)
+    files = list(tmp_path.glob("*.json"))
+    assert len(files) == 1
+    assert json.loads(files[0].read_text()) == [r for r in first if r["scope"] == "random"]
+    from derivations.checks import suite
+
+    def fail(*args, **kwargs):
+        raise AssertionError("the random arms were checked again")
+    monkeypatch.setattr(suite, "_random_checks", fail)
+    assert checks_of(homework_case, stored=tmp_path) == first
+    with pytest.raises(AssertionError, match="checked again"):
+        checks_of(homework_case)  # no store: computed
+    monkeypatch.setenv("DERIVATIONS_NO_CACHE", "1")
+    with pytest.raises(AssertionError, match="checked again"):
+        checks_of(homework_case, stored=tmp_path)
+
+
+def test_the_stored_results_do_not_change_the_checks(homework_case, tmp_path):
+    assert checks_of(homework_case, stored=tmp_path) == checks_of(homework_case)
+
+
+@pytest.mark.parametrize("damage", [
+    lambda entries: "not json",
+    lambda entries: json.dumps(entries[:0]),
+    lambda entries: json.dumps([{**entries[0], "passed": "yes"}] + entries[1:]),
+    lambda entries: json.dumps([{**entries[0], "cases": 1.5}] + entries[1:]),
+    lambda entries: json.dumps([{**entries[0], "name": "made_up"}] + entries[1:]),
+    lambda entries: json.dumps([{**entries[0], "extra": 1}] + entries[1:]),
+])
+def test_a_damaged_store_is_recomputed(homework_case, tmp_path, damage):
+    first = checks_of(homework_case, stored=tmp_path)
+    (file,) = tmp_path.glob("*.json")
+    file.write_text(damage(json.loads(file.read_text())))
+    assert checks_of(homework_case, stored=tmp_path) == first
+    assert stored.load(file.stem, {r["name"] for r in first}, tmp_path) is not None
+
+
+def test_the_store_key_follows_the_code_and_the_sample(tmp_path, monkeypatch):
+    key = stored.key(random_cases=12, seed=0, minimise_cases=None)
+    assert stored.key(random_cases=13, seed=0, minimise_cases=None) != key
+    assert stored.key(random_cases=12, seed=1, minimise_cases=None) != key
+    assert stored.key(random_cases=12, seed=0, minimise_cases=5) != key
+    package = tmp_path / "package"
+    shutil.copytree(stored.PACKAGE, package, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(stored, "PACKAGE", package)
+    assert stored.key(random_cases=12, seed=0, minimise_cases=None) == key
+    for name in ("checks/newton_euler.py", "dynamics.py"):
+        path = package / name
+        text = path.read_text()
+        path.write_text(text + "\n# changed\n")
+        assert stored.key(random_cases=12, seed=0, minimise_cases=None) != key, name
+        path.write_text(text)
+
+
+def test_random_arms_do_not_depend_on_the_assignment(homework_case):
+    from derivations.assignment import load
+    from derivations.derive import derivation
+    d = derivation(load(MOVING))
+    a = d.assignment
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    other = run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                       random_cases=12)
+    random = [r for r in checks_of(homework_case) if r["scope"] == "random"]
+    assert random == [r for r in other if r["scope"] == "random"]
+    assert np.isfinite([r["max_rel_error"] for r in random]).all()
