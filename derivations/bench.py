@@ -190,56 +190,66 @@ def bench_homework(settings: Settings) -> list[Row]:
     command = [settings.python, "-m", "derivations", "results", str(HOMEWORK)]
     help_text = subprocess.run(command[:4] + ["--help"], cwd=ROOT, capture_output=True,
                                text=True).stdout
-    variants = [("`derivations results` (subprocess, defaults)", [])]
-    if "--random-cases" in help_text:  # the command runs the checks: time derivation alone too
+    # The derivation's target is for the derivation and the four solutions; the defaults add
+    # the checks and the 10 s motion, timed beside it without a target.
+    variants = [("`derivations results` (subprocess, defaults: checks and motion too)", [], None)]
+    if "--random-cases" in help_text:
         variants.append(("`derivations results --random-cases -1 --no-motion` (derivation "
-                         "and the four solutions only)", ["--random-cases", "-1", "--no-motion"]))
+                         "and the four solutions only)", ["--random-cases", "-1", "--no-motion"],
+                         2))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for what, extra in variants:
+        for what, extra, target in variants:
             def run(extra=extra):
                 return subprocess.run(command + ["--out", tmp] + extra, cwd=ROOT, check=True,
                                       capture_output=True, text=True).stdout
             seconds, stdout = best_of(run, settings)
-            rows.append(Row(what, "homework (3 links, l, m, g)", seconds,
-                            note=_stages(stdout), **limit(seconds, 2)))
+            rows.append(Row(what, "homework (3 links, l, m, g)", seconds, note=_stages(stdout),
+                            **(limit(seconds, target) if target else {})))
     return rows
 
 
-@benchmark("Report", "Cold build of the homework report (results with the checks and the motion, "
-           "then figures, Markdown, PDF, HTML, LaTeX), a re-render after a template-only edit "
-           "(the report step alone), and every assignment in data/ with two jobs.")
+@benchmark("Report", "`python -m derivations build` (what `make report` runs: results with the "
+           "checks, then figures, Markdown, PDF, HTML, LaTeX in one process) for the homework "
+           "with its claims on empty caches; the same build again after a template-only edit "
+           "(results.json and the figures are reused); a second assignment with the homework's "
+           "arm (its model and the random arms' check results come from the caches the homework "
+           "build left), each repetition into a new folder; and every assignment in data/, "
+           "both editions, two jobs.")
 def bench_report(settings: Settings) -> list[Row]:
     if not settings.builds:
         return [Row("report builds", "skipped (builds=False)", 0.0)]
     rows = []
     env = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    cold_env = dict(env, DERIVATIONS_NO_CACHE="1")  # the caches neither read nor written
+
+    def build(path: Path, out: Path, *extra: str, environment=env) -> None:
+        subprocess.run([settings.python, "-m", "derivations", "build", str(path), "--out",
+                        str(out), "--random-cases", str(settings.random_cases), *extra],
+                       cwd=ROOT, check=True, capture_output=True, env=environment)
+
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "homework"
-        results = [settings.python, "-m", "derivations", "results", str(HOMEWORK), "--out",
-                   str(out), "--random-cases", str(settings.random_cases)]
-        report = [settings.python, "-m", "derivations", "report", str(out / "results.json"),
-                  "--out", str(out)]
+        claims = ("--claims", str(ROOT / "data" / "homework_claims.yaml"))
         start = time.perf_counter()
-        subprocess.run(results, cwd=ROOT, check=True, capture_output=True, env=env)
-        subprocess.run(report, cwd=ROOT, check=True, capture_output=True, env=env)
+        build(HOMEWORK, out, *claims, environment=cold_env)
         cold = time.perf_counter() - start
-        rows.append(Row("cold report (results + report, en)", "homework", cold, **limit(cold, 10)))
-        seconds, _ = best_of(lambda: subprocess.run(report, cwd=ROOT, check=True,
-                                                    capture_output=True, env=env), settings)
-        rows.append(Row("re-render after a template edit (report step)", "homework", seconds,
-                        **limit(seconds, 2)))
-        second = [settings.python, "-m", "derivations", "results", str(ROOT / "data" /
-                  "homework_moving.yaml"), "--out", str(Path(tmp) / "second"), "--random-cases",
-                  "-1"]
-        start = time.perf_counter()
-        subprocess.run(second, cwd=ROOT, check=True, capture_output=True, env=env)
-        subprocess.run(report[:4] + [str(Path(tmp) / "second" / "results.json"), "--out",
-                       str(Path(tmp) / "second")], cwd=ROOT, check=True, capture_output=True,
-                       env=env)
-        seconds = time.perf_counter() - start
-        rows.append(Row("second assignment, same arm (results without checks + report)",
-                        "homework_moving", seconds, **limit(seconds, 2)))
+        rows.append(Row("cold report (`build`, en, empty caches)", "homework + claims", cold,
+                        **limit(cold, 10)))
+        seconds, _ = best_of(lambda: build(HOMEWORK, out, *claims), settings)
+        rows.append(Row("re-render after a template edit (`build`, results and figures reused)",
+                        "homework + claims", seconds, **limit(seconds, 2)))
+        build(HOMEWORK, Path(tmp) / "warm")  # leaves the arm's model and the checks cached
+        second = ROOT / "data" / "homework_moving.yaml"
+        for what, extra, target in (
+                ("second assignment, same arm (`build` with the checks: `make report`)", (), 2),
+                ("second assignment, same arm, without the checks (`--random-cases -1`)",
+                 ("--random-cases", "-1"), None)):
+            folders = iter(range(100))
+            seconds, _ = best_of(lambda extra=extra: build(
+                second, Path(tmp) / f"second-{next(folders)}", *extra), settings)
+            rows.append(Row(what, "homework_moving", seconds,
+                            **(limit(seconds, target) if target else {})))
         start = time.perf_counter()
         subprocess.run([settings.python, "-m", "derivations.batch", "all-reports", "--jobs", "2",
                         "--out", str(Path(tmp) / "all")], cwd=ROOT, check=True,
