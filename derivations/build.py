@@ -1,7 +1,8 @@
 """One build in one process: an assignment to results.json, then to the report in each edition.
 
 `results` and `report` are also separate commands (make results, re-rendering a results.json);
-`build` runs both with one start of Python, one import of sympy and matplotlib. It re-derives
+`build` runs both with one start of Python and one import of sympy (matplotlib is imported by
+the figure workers, while this process derives). It re-derives
 only when results.json was made from other inputs: the file records a digest of everything it
 depends on (the assignment's and the claims' bytes, the options, the derivation code and the
 libraries' versions), so after a template edit the build re-renders without deriving, and any
@@ -163,9 +164,10 @@ def build(assignment: Path, out: Path, *, editions: tuple[str, ...] = ("en",),
         else:
             results(a, out, random_cases=random_cases, claims=claims, no_motion=no_motion,
                     digest=digest, check_workers=1, figures=figures, log=log)
+        pending = list(prepared)  # the first edition moves them into place; the rest reuse
         return {edition: report.build(out / "results.json", out, edition=edition,
                                       engine=engine, formats=formats, executor=executor,
-                                      prepared=prepared[0] if prepared else None, log=log)
+                                      prepared=pending.pop() if pending else None, log=log)
                 for edition in editions}
     finally:
         for p in prepared:

@@ -69,6 +69,17 @@ def test_other_options_or_an_edited_assignment_derive_again(built, tmp_path):
     assert "checks" not in json.loads((target / "results.json").read_text())
 
 
+def test_both_editions_in_one_build(tmp_path):
+    """The first edition takes the figures drawn during the checks; the second reuses them."""
+    done = run_build(MOVING, tmp_path, "--edition", "en,zh", "--formats", "html,tex")
+    assert "drawn while the checks ran" in done.stdout
+    assert "unchanged, reused" in done.stdout.split("render")[2]
+    for stem in ("homework_moving", "homework_moving.zh"):
+        assert (tmp_path / f"{stem}.html").stat().st_size > 1000
+        assert (tmp_path / f"{stem}.tex").stat().st_size > 1000
+    assert not list(tmp_path.parent.glob(f".{tmp_path.name}.figures-*"))  # cleaned up
+
+
 def test_the_digest_follows_every_input(tmp_path, monkeypatch):
     assignment = tmp_path / "a.yaml"
     shutil.copy(MOVING, assignment)
