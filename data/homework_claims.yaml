@@ -20,6 +20,7 @@
 #                same equation in the symbols of `context`: names made consistent, never corrected),
 #                context (what each symbol is: shape, assumptions), [note]
 #     statement  text (English), original (the Chinese), [latex], verdict (correct | wrong), reason
+#                [reason_zh] (the reason in Chinese, for the Chinese edition)
 #   export       the passage exactly as the submission's export has it (lost escapes: "rac" for
 #                \frac, a line break + "ight" for \right, ...).  `latex` is that passage with its
 #                escapes repaired (derivations.latex.normalize_export), less $ delimiters, alignment
@@ -57,6 +58,9 @@ claims:
       Wording only: p must be the end-effector (tip) position, the point whose acceleration the task
       prescribes, and J = dp/dq its 2x3 Jacobian; no joint's position is meant.  The derivation that
       follows does treat p as the end-effector position.
+    reason_zh: >-
+      仅是措辞问题：p 应为末端执行器（末端点）的位置，即题目规定其加速度的那个点，J = ∂p/∂q
+      是它的 2×3 雅可比矩阵；这里并非指某个关节的位置。后面的推导也确实把 p 当作末端位置。
     export: "设关节位置为 p, 角度为q, 关节对角度的雅可比矩阵为J"
 
   - id: analysis.pdot
@@ -308,6 +312,9 @@ claims:
       H_A = 1/2 |qdd|^2 minimises the joint accelerations in relative joint coordinates (each joint's
       angle measured from the previous link), all joints together.  It is not a velocity (at rest
       every velocity is zero) and not a property of the end joint alone.
+    reason_zh: >-
+      H_A = ½|q̈|² 使相对关节坐标（每个关节角都从前一连杆量起）下的关节加速度最小，而且是所有关节
+      一起，而非只针对末端关节；它也不是速度（静止时所有速度都为零）。
     export: "该代价函数的物理意义为:在自己的关节参考系中末端关节速度最小"
 
   - id: A.weight
@@ -369,6 +376,9 @@ claims:
       H_B minimises the absolute angular accelerations of the links, each angle measured from the
       base frame (q_a = A q).  The frame is right; "velocity" should be acceleration, which is what
       the cost contains (at rest all velocities are zero).
+    reason_zh: >-
+      H_B 使各连杆的绝对角加速度最小，每个角度都从基座坐标系量起（q_a = A q）。参考系说得对，但
+      “速度”应为加速度，代价函数中出现的正是加速度（静止时所有速度都为零）。
     export: "该代价函数的物理意义为: 在原参考系关节速度最小"
 
   - id: B.A
@@ -445,6 +455,10 @@ claims:
       measures the kinetic energy the arm gains in the first instant, T(dt) ~ dt^2/2 * qdd^T M qdd,
       of the whole links (translation of their centres of mass included), not a rotational energy
       of the joints; the solution is the dynamically consistent (inertia-weighted) one.
+    reason_zh: >-
+      ½ q̈ᵀ M q̈ 不是能量：它是以惯量加权的加速度范数，即 Gibbs–Appell 意义下的“加速度能”（把动能中的
+      q̇ 换成 q̈）。静止时它度量的是机械臂在最初一瞬获得的动能 T(dt) ≈ dt²/2 · q̈ᵀ M q̈，针对的是整个连杆
+      （包括质心的平动），而不是关节的转动能；所得的解是动力学一致的（惯量加权的）解。
     export: "该代价函数的物理意义为: 关节转动能量最小"
 
   - id: C.weight
@@ -555,6 +569,9 @@ claims:
       The decision variable is qdd: the condition is dG/d(qdd) = 0, as the result D.stationarity_qdd
       shows.  thetadot (a joint velocity, and a symbol used nowhere else) is zero at rest and does not
       appear in G.  The lambda condition is right.
+    reason_zh: >-
+      决策变量是 q̈：极值条件应为 ∂G/∂q̈ = 0，正如结果 `D.stationarity_qdd` 所示。θ̇ 是关节
+      速度（而且这个符号别处都没有用到），静止时为零，也不出现在 G 中。关于 λ 的条件是对的。
     export: '$$\frac{\partial G}{\partial \dot{\theta}} = 0$$'
 
   - id: D.weight_HtH

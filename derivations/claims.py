@@ -62,12 +62,13 @@ from __future__ import annotations
 import dataclasses
 
 import json
+import re
 import time
 import zlib
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 import sympy as sp
@@ -93,23 +94,48 @@ KIND_KEYS = {
     "value": ({"quantity", "cost", "latex", "free", "where"}, {"quantity", "latex"}),
     "definition": ({"cost", "lhs", "rhs", "latex", "context"}, {"cost", "rhs", "context"}),
     "formula": ({"latex", "lhs", "rhs", "context"}, {"lhs", "rhs", "context"}),
-    "statement": ({"text", "original", "latex", "verdict", "reason"}, {"text", "verdict", "reason"}),
+    "statement": ({"text", "original", "latex", "verdict", "reason", "reason_zh"},
+                  {"text", "verdict", "reason"}),
 }
 CONTEXT_KEYS = {"symbols", "given"}
 CONTEXT_SYMBOL_KEYS = {"shape", "assume", "is"}
 ASSUMPTIONS = {"symmetric", "positive_definite", "full_row_rank"}
 
+class Said(NamedTuple):
+    """A judge's text in the languages of the report's editions."""
+    en: str
+    zh: str
+
+    def __add__(self, other: "Said") -> "Said":  # type: ignore[override]
+        return Said(self.en + other.en, self.zh + other.zh)
+
+
+NOTHING = Said("", "")
+
+
+def _join(parts: list[Said]) -> Said:
+    return Said("; ".join(p.en for p in parts), "；".join(p.zh for p in parts))
+
+
 # quantity -> (needs a cost, what it is)
 QUANTITIES = {
-    "qdd": (True, "q̈ of the cost"), "tau": (True, "τ of the cost"),
-    "lambda": (True, "the multiplier λ of J q̈ = p̈ − J̇q̇"), "cost": (True, "the cost's value"),
-    "M_general": (False, "M(q)"), "g_general": (False, "g(q)"), "C_general": (False, "C(q, q̇)"),
-    "J_general": (False, "J(q)"), "p_general": (False, "p(q)"),
-    "Jdot_qd_general": (False, "J̇(q, q̇) q̇"),
-    "tau_of_qdd": (False, "τ = M q̈ + C q̇ + g at the state, q̈ symbolic"),
-    "M": (False, "M at the state"), "g": (False, "g at the state"), "C": (False, "C at the state"),
-    "h": (False, "C q̇ + g at the state"), "J": (False, "J at the state"),
-    "p": (False, "p at the state"), "Jdot_qd": (False, "J̇ q̇ at the state"),
+    "qdd": (True, Said("q̈ of the cost", "该代价下的 q̈")),
+    "tau": (True, Said("τ of the cost", "该代价下的 τ")),
+    "lambda": (True, Said("the multiplier λ of J q̈ = p̈ − J̇q̇", "约束 J q̈ = p̈ − J̇q̇ 的乘子 λ")),
+    "cost": (True, Said("the cost's value", "代价值")),
+    "M_general": (False, Said("M(q)", "M(q)")), "g_general": (False, Said("g(q)", "g(q)")),
+    "C_general": (False, Said("C(q, q̇)", "C(q, q̇)")), "J_general": (False, Said("J(q)", "J(q)")),
+    "p_general": (False, Said("p(q)", "p(q)")),
+    "Jdot_qd_general": (False, Said("J̇(q, q̇) q̇", "J̇(q, q̇) q̇")),
+    "tau_of_qdd": (False, Said("τ = M q̈ + C q̇ + g at the state, q̈ symbolic",
+                               "该状态下的 τ = M q̈ + C q̇ + g（q̈ 为符号）")),
+    "M": (False, Said("M at the state", "该状态下的 M")),
+    "g": (False, Said("g at the state", "该状态下的 g")),
+    "C": (False, Said("C at the state", "该状态下的 C")),
+    "h": (False, Said("C q̇ + g at the state", "该状态下的 C q̇ + g")),
+    "J": (False, Said("J at the state", "该状态下的 J")),
+    "p": (False, Said("p at the state", "该状态下的 p")),
+    "Jdot_qd": (False, Said("J̇ q̇ at the state", "该状态下的 J̇ q̇")),
 }
 SCALE_CONVENTIONS = {"lambda": 2, "cost": 2}  # the submission's Lagrangian has no ½
 
@@ -133,6 +159,8 @@ class Verdict:
     section_en: str = ""         # the heading in English, from the file's `sections:`
     claimed_latex: str = ""      # a statement's formula, where it has one
     original: str = ""           # a statement in the submission's own words
+    diagnosis_zh: str = ""       # the diagnosis and the reason in Chinese (the zh edition's)
+    reason_zh: str = ""
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "section": self.section,
@@ -140,7 +168,8 @@ class Verdict:
                 "quantity": self.quantity, "cost": self.cost, "verdict": self.verdict,
                 "claimed": self.claimed, "computed": self.computed, "diagnosis": self.diagnosis,
                 "reason": self.reason, "judged_by": self.judged_by,
-                "claimed_latex": self.claimed_latex, "original": self.original}
+                "claimed_latex": self.claimed_latex, "original": self.original,
+                "diagnosis_zh": self.diagnosis_zh, "reason_zh": self.reason_zh}
 
 
 @dataclass(frozen=True)
@@ -298,7 +327,7 @@ def _check_claim(spec: _Spec, i: int, claim: Any, seen: dict[str, int]) -> None:
         if key not in claim:
             raise spec.fail(i, "", f"missing key {key!r} for a {kind} claim",
                             "keys " + ", ".join(sorted(allowed)))
-    for key in ("section", "latex", "lhs", "rhs", "text", "reason", "export"):
+    for key in ("section", "latex", "lhs", "rhs", "text", "reason", "reason_zh", "export"):
         if key in claim and not isinstance(claim[key], str):
             raise spec.fail(i, key, f"expected text, got {type(claim[key]).__name__}")
     if kind == "value":
@@ -437,11 +466,14 @@ class _Judge:
             claimed = f"{claim['lhs']} = {claim['rhs']}"
         if kind == "statement":
             reason = " ".join(str(claim["reason"]).split())
-            diagnosis = "" if claim["verdict"] == "correct" else _first_sentence(reason)
+            reason_zh = _cjk_spacing(" ".join(str(claim.get("reason_zh", "")).split()))
+            wrong = claim["verdict"] != "correct"
             return Verdict(**base, verdict=claim["verdict"], claimed=claim["text"],
-                           claimed_latex=claim.get("latex", ""), diagnosis=diagnosis,
+                           claimed_latex=claim.get("latex", ""),
+                           diagnosis=_first_sentence(reason) if wrong else "",
+                           diagnosis_zh=_first_sentence_zh(reason_zh) if wrong else "",
                            original=str(claim.get("original", "")),
-                           reason=reason, judged_by="claims file")
+                           reason=reason, reason_zh=reason_zh, judged_by="claims file")
         try:
             if kind == "value":
                 verdict, computed, diagnosis, reason = self.value(i, claim)
@@ -451,10 +483,14 @@ class _Judge:
                 verdict, computed, diagnosis, reason = self.formula(i, claim)
         except _Unparsed as exc:
             return Verdict(**base, verdict="unparsed", claimed=claimed, diagnosis=str(exc),
+                           diagnosis_zh=f"本工具无法读取：{exc}",
                            reason="the tool could not read this claim (not the student's error): "
-                                  + str(exc), judged_by="parser")
+                                  + str(exc),
+                           reason_zh=f"本工具无法读取此论断（这不是原稿的错误）：{exc}",
+                           judged_by="parser")
         return Verdict(**base, verdict=verdict, claimed=claimed, computed=computed,
-                       diagnosis=diagnosis, reason=reason)
+                       diagnosis=diagnosis.en, reason=reason.en,
+                       diagnosis_zh=_zh_spacing(diagnosis.zh), reason_zh=_zh_spacing(reason.zh))
 
     # -- values --------------------------------------------------------------------------------
     def reference(self, i: int, claim: dict) -> tuple[sp.Matrix, set[sp.Symbol]]:
@@ -506,30 +542,38 @@ class _Judge:
         extra = claimed.free_symbols - allowed
         if extra:
             names = ", ".join(sorted(str(s) for s in extra))
-            return ("wrong", shown, f"depends on {names}, which the value does not",
-                    f"{QUANTITIES[claim['quantity']][1]} does not depend on {names}")
+            what = QUANTITIES[claim["quantity"]][1]
+            return ("wrong", shown, Said(f"depends on {names}, which the value does not",
+                                         f"含有 {names}，而该量与之无关"),
+                    Said(f"{what.en} does not depend on {names}", f"{what.zh}与 {names} 无关"))
         rng = _rng(claim["id"])
         symbols = sorted(allowed, key=str)
         points = [self.point(symbols, rng) for _ in range(DRAWS)]
         f_claimed, f_computed = _evaluator(claimed, symbols), _evaluator(computed, symbols)
         got = [f_claimed(p) for p in points]
         want = [f_computed(p) for p in points]
-        scales = [(1, "")]
+        what = QUANTITIES[claim["quantity"]][1]
+        scales = [(1, NOTHING)]
         if claim["quantity"] in SCALE_CONVENTIONS:
             k = SCALE_CONVENTIONS[claim["quantity"]]
-            scales.append((k, f" in the submission's convention (a Lagrangian without ½: {k} × the "
-                              "report's)"))
+            scales.append((k, Said(f" in the submission's convention (a Lagrangian without ½: {k} "
+                                   "× the report's)",
+                                   f"（按原稿的约定：拉格朗日函数不带 ½，是本报告的 {k} 倍）")))
         for k, convention in scales:
             if all(_close(g, k * w) for g, w in zip(got, want)):
                 exact = _exactly_zero(claimed - k * computed)
-                how = ("exactly and at %d random points" % DRAWS if exact else
-                       "at %d random points (the exact check was inconclusive)" % DRAWS)
-                return ("correct", shown, "" if k == 1 else convention.strip(),
-                        f"equals the computed {QUANTITIES[claim['quantity']][1]}{convention}, "
-                        f"{how}")
+                how = (Said(f"exactly and at {DRAWS} random points",
+                            f"精确成立，并在 {DRAWS} 个随机点上成立") if exact else
+                       Said(f"at {DRAWS} random points (the exact check was inconclusive)",
+                            f"在 {DRAWS} 个随机点上成立（精确判定未得出结论）"))
+                return ("correct", shown, NOTHING if k == 1 else Said(
+                            convention.en.strip(), convention.zh.strip("（）")),
+                        Said(f"equals the computed {what.en}{convention.en}, {how.en}",
+                             f"等于计算所得的{what.zh}{convention.zh}，{how.zh}"))
         diagnosis = _diagnose_value(claimed, computed, got, want)
         return ("wrong", shown, diagnosis,
-                f"differs from the computed {QUANTITIES[claim['quantity']][1]}: {diagnosis}")
+                Said(f"differs from the computed {what.en}: {diagnosis.en}",
+                     f"与计算所得的{what.zh}不同：{diagnosis.zh}"))
 
     def point(self, symbols, rng) -> list[float]:
         """Random values of `symbols`: angles in (−π, π), parameters in (0.5, 2), others (−1.5, 1.5)."""
@@ -553,11 +597,15 @@ class _Judge:
         try:
             rhs = self.parse(claim["rhs"], ctx)
         except ShapeError as exc:
-            return ("wrong", None, f"the shapes do not fit: {exc.message}",
-                    "the cost cannot be evaluated for matrices of the context's shapes")
+            return ("wrong", None, Said(f"the shapes do not fit: {exc.message}",
+                                        f"矩阵形状不匹配：{exc.message}"),
+                    Said("the cost cannot be evaluated for matrices of the context's shapes",
+                         "按上下文给定的矩阵形状无法计算该代价"))
         if rhs.shape != (1, 1):
-            return ("wrong", None, f"not a scalar: a {rhs.shape[0]}x{rhs.shape[1]} matrix",
-                    "a cost is a number")
+            size = f"{rhs.shape[0]}x{rhs.shape[1]}"
+            return ("wrong", None, Said(f"not a scalar: a {size} matrix",
+                                        f"不是标量，而是 {size} 矩阵"),
+                    Said("a cost is a number", "代价应当是一个数"))
         A = absolute_map(self.n)
         rng = _rng(claim["id"])
         ratios = []
@@ -589,17 +637,26 @@ class _Judge:
                                           if s.cost.kind == "torque" else ""))
         ratio = _constant(ratios)
         if ratio is not None and abs(ratio - 1) < 1e-9:
-            return ("correct", computed, "with the ½, as the assignment defines it",
-                    f"equals the assignment's cost ½ xᵀWx ({cost}) at {DRAWS} random q̈")
+            return ("correct", computed, Said("with the ½, as the assignment defines it",
+                                              "带 ½，与本题的定义一致"),
+                    Said(f"equals the assignment's cost ½ xᵀWx ({cost}) at {DRAWS} random q̈",
+                         f"在 {DRAWS} 个随机 q̈ 处等于本题的代价 ½ xᵀWx（{cost}）"))
         if ratio is not None and abs(ratio - 2) < 1e-9:
-            return ("correct", computed, "without the ½: twice the assignment's cost",
-                    f"twice the assignment's cost ½ xᵀWx ({cost}) at {DRAWS} random q̈: written "
-                    "without the ½, which does not move the minimiser")
+            return ("correct", computed, Said("without the ½: twice the assignment's cost",
+                                              "不带 ½：是本题代价的两倍"),
+                    Said(f"twice the assignment's cost ½ xᵀWx ({cost}) at {DRAWS} random q̈: "
+                         "written without the ½, which does not move the minimiser",
+                         f"在 {DRAWS} 个随机 q̈ 处是本题代价 ½ xᵀWx（{cost}）的两倍：少写了 ½，"
+                         "不影响极小点"))
         if ratio is not None:
-            return ("wrong", computed, f"a factor {_fraction(ratio)}: not the assignment's cost",
-                    f"{_fraction(ratio)} times the assignment's cost ({cost})")
-        return ("wrong", computed, "not the assignment's cost",
-                f"not proportional to the assignment's cost ½ xᵀWx ({cost})")
+            r = _fraction(ratio)
+            return ("wrong", computed, Said(f"a factor {r}: not the assignment's cost",
+                                            f"相差因子 {r}：不是本题的代价"),
+                    Said(f"{r} times the assignment's cost ({cost})",
+                         f"是本题代价（{cost}）的 {r} 倍"))
+        return ("wrong", computed, Said("not the assignment's cost", "不是本题的代价"),
+                Said(f"not proportional to the assignment's cost ½ xᵀWx ({cost})",
+                     f"与本题的代价 ½ xᵀWx（{cost}）不成比例"))
 
     # -- formulas ------------------------------------------------------------------------------
     def context(self, i: int, claim: dict) -> _Context:
@@ -731,39 +788,49 @@ class _Judge:
             return self.ill_shaped(i, claim, ctx, exc, rng)
         lhs, rhs = _zero_as(lhs, rhs), _zero_as(rhs, lhs)
         if lhs.shape != rhs.shape:
-            return ("wrong", None, f"the sides have shapes {lhs.shape[0]}x{lhs.shape[1]} and "
-                    f"{rhs.shape[0]}x{rhs.shape[1]}", "the two sides cannot be equal")
+            a, b = (f"{x.shape[0]}x{x.shape[1]}" for x in (lhs, rhs))
+            return ("wrong", None, Said(f"the sides have shapes {a} and {b}",
+                                        f"两边的形状分别是 {a} 和 {b}"),
+                    Said("the two sides cannot be equal", "两边不可能相等"))
         if _is_definition(lhs, rhs):
             return self.defining_formula(i, claim, ctx, lhs, rhs, rng)
         names = ctx.show(lhs.symbols() | rhs.symbols())
         how, at, envs = self.verify(i, ctx, lhs, rhs, rng)
         if how == "identity":
-            return ("correct", None, "", f"an identity: holds for {DRAWS} random draws of "
-                    f"{names}" + self.bound_note(ctx))
+            return ("correct", None, NOTHING,
+                    Said(f"an identity: holds for {DRAWS} random draws of {names}",
+                         f"恒等式：对 {names} 的 {DRAWS} 次随机取值都成立") + self.bound_note(ctx))
         if how == "optimum":
-            return ("correct", None, "", f"holds{at} ({DRAWS} random draws of {names}); "
-                    "not an identity" + self.bound_note(ctx))
+            return ("correct", None, NOTHING,
+                    Said(f"holds{at.en} ({DRAWS} random draws of {names}); not an identity",
+                         f"{at.zh}成立（{names} 的 {DRAWS} 次随机取值）；不是恒等式")
+                    + self.bound_note(ctx))
         diagnosis, repaired = _diagnose_formula(claim["lhs"], claim["rhs"], lhs, rhs, envs)
+        where = at if at.en else Said(f" for random {names}", f"在 {names} 随机取值时")
         return ("wrong", repaired, diagnosis,
-                f"does not hold{at or ' for random ' + names}: {diagnosis}" + self.bound_note(ctx))
+                Said(f"does not hold{where.en}: {diagnosis.en}",
+                     f"{where.zh}不成立：{diagnosis.zh}") + self.bound_note(ctx))
 
     def verify(self, i: int, ctx: _Context, lhs: MatrixNode, rhs: MatrixNode, rng):
         """("identity" | "optimum" | None, how the optimum was found, the draws last tried)."""
         envs = [self.complete(self.draw(ctx, rng, i), ctx, i, [lhs, rhs]) for _ in range(DRAWS)]
         if _holds_safe(lhs, rhs, envs):
-            return "identity", "", envs
+            return "identity", NOTHING, envs
         lagrangian = ctx.lagrangian(i) if "lambda" in ctx.shapes else None
         if lagrangian is None:
-            return None, "", envs
+            return None, NOTHING, envs
         j, name, node = lagrangian
         optimum = [self.stationary(env, node, ctx) for env in envs]
         if any(e is None for e in optimum):
-            return None, "", envs
+            return None, NOTHING, envs
         envs = [self.complete({k: v for k, v in e.items() if k != name}, ctx, i, [lhs, rhs])
                 for e in optimum]
-        at = (f" at the stationary point of the submission's own Lagrangian "
-              f"{self.spec.claims[j]['lhs']} ({self.spec.claims[j]['id']}), ∂/∂q̈ = 0 and "
-              "∂/∂λ = 0 solved numerically for each draw")
+        own = f"${self.spec.claims[j]['lhs']}$"
+        cid = f"`{self.spec.claims[j]['id']}`"
+        at = Said(f" at the stationary point of the submission's own Lagrangian {own} ({cid}), "
+                  "∂/∂q̈ = 0 and ∂/∂λ = 0 solved numerically for each draw",
+                  f"在原稿自己的拉格朗日函数 {own}（{cid}）的驻点处（每次取值都数值求解 "
+                  "∂/∂q̈ = 0 与 ∂/∂λ = 0）")
         return ("optimum" if _holds_safe(lhs, rhs, envs) else None), at, envs
 
     def ill_shaped(self, i: int, claim: dict, ctx: _Context, error: ShapeError, rng):
@@ -787,24 +854,35 @@ class _Judge:
                     continue
                 how, at, _ = self.verify(i, ctx, lhs, rhs, rng)
                 if how is not None:
-                    words = f"a missing transpose: ${text[a:b]}$ should be ${text[a:b]}^{{\\top}}$"
+                    name, fixed = text[a:b], f"{text[a:b]}^{{\\top}}"
+                    words = Said(f"a missing transpose: ${name}$ should be ${fixed}$",
+                                 f"缺少一个转置：${name}$ 应为 ${fixed}$")
+                    holds = at if at.en else Said(" identically", "恒")
                     return ("wrong", f"{texts['lhs']} = {texts['rhs']}", words,
-                            f"the shapes do not fit ({error.message}); with {text[a:b]}^{{\\top}} "
-                            f"the formula holds{at or ' identically'}")
-        return ("wrong", None, f"the shapes do not fit: {error.message}",
-                "the formula cannot be evaluated for matrices of the context's shapes")
+                            Said(f"the shapes do not fit ({error.message}); with ${fixed}$ the "
+                                 f"formula holds{holds.en}",
+                                 f"形状不匹配（{error.message}）；改为 ${fixed}$ 后，公式{holds.zh}成立"))
+        return ("wrong", None, Said(f"the shapes do not fit: {error.message}",
+                                    f"矩阵形状不匹配：{error.message}"),
+                Said("the formula cannot be evaluated for matrices of the context's shapes",
+                     "按上下文给定的矩阵形状无法计算该公式"))
 
-    def bound_note(self, ctx: _Context) -> str:
+    def bound_note(self, ctx: _Context) -> Said:
         notes = []
         if ctx.kinematic:
-            notes.append("p, J of the assignment's arm at random q; ṗ, p̈ the time derivatives of "
-                         "p(q(t))")
+            notes.append(Said("p, J of the assignment's arm at random q; ṗ, p̈ the time "
+                              "derivatives of p(q(t))",
+                              "p、J 取本题机械臂在随机 q 处的值；ṗ、p̈ 为 p(q(t)) 的时间导数"))
         if ctx.torque_law:
-            notes.append("τ = M q̈ + C q̇ + g, the equations of motion")
-        given = [text for _, _, text in ctx.givens]
+            notes.append(Said("τ = M q̈ + C q̇ + g, the equations of motion",
+                              "τ = M q̈ + C q̇ + g 为动力学方程"))
+        given = [f"${text}$" for _, _, text in ctx.givens]
         if given:
-            notes.append("given " + ", ".join(given))
-        return f" ({'; '.join(notes)})" if notes else ""
+            notes.append(Said("given " + ", ".join(given), "已知 " + "，".join(given)))
+        if not notes:
+            return NOTHING
+        both = _join(notes)
+        return Said(f" ({both.en})", f"（{both.zh}）")
 
     def stationary(self, env: dict, node: MatrixNode, ctx: _Context) -> dict | None:
         """`env` with q̈ and λ at the stationary point of the Lagrangian `node`, or None."""
@@ -830,7 +908,7 @@ class _Judge:
     def defining_formula(self, i, claim, ctx: _Context, lhs: MatrixNode, rhs: MatrixNode, rng):
         """A formula that names an expression: the objective G(q̈) or a Lagrangian."""
         if "qddot" not in ctx.shapes:
-            return ("correct", None, "", f"defines {lhs.text}")
+            return ("correct", None, NOTHING, Said(f"defines {lhs.text}", f"定义 {lhs.text}"))
         n = ctx.shapes["qddot"][0]
         notes = []
         for _ in range(DRAWS):
@@ -843,13 +921,16 @@ class _Judge:
                     return float(rhs.evaluate(dict(env, **{"lambda": z.reshape(-1, 1)}))[0, 0])
                 _, grad, hess = _quadratic(in_lambda, m)
                 if np.abs(hess).max() > 1e-8 * max(1.0, np.abs(grad).max()):
-                    return ("wrong", None, "not linear in λ",
-                            "a Lagrangian adds λᵀ(constraint) to the objective")
+                    return ("wrong", None, Said("not linear in λ", "关于 λ 不是线性的"),
+                            Said("a Lagrangian adds λᵀ(constraint) to the objective",
+                                 "拉格朗日函数是在目标函数上加 λᵀ（约束）"))
                 if {"J", "pddot"} <= set(ctx.shapes):
                     c = env["pddot"] - env["J"] @ env["qddot"]
                     if not (_close(grad.reshape(-1, 1), c) or _close(grad.reshape(-1, 1), -c)):
-                        return ("wrong", None, "the multiplier term is not λᵀ(p̈ − Jq̈)",
-                                "the constraint of the method is J q̈ = p̈ (at rest)")
+                        return ("wrong", None, Said("the multiplier term is not λᵀ(p̈ − Jq̈)",
+                                                    "乘子项不是 λᵀ(p̈ − Jq̈)"),
+                                Said("the constraint of the method is J q̈ = p̈ (at rest)",
+                                     "该方法的约束是 J q̈ = p̈（静止时）"))
                 objective = lambda z, env=env: float(rhs.evaluate(  # noqa: E731
                     dict(env, qddot=z.reshape(-1, 1), **{"lambda": lam0}))[0, 0])
             else:
@@ -860,28 +941,70 @@ class _Judge:
             f0, g0, _ = _quadratic(objective, n)
             if not np.isclose(objective(probe), f0 + g0 @ probe + probe @ hess @ probe / 2,
                               rtol=1e-7, atol=1e-9):
-                return ("wrong", None, "not quadratic in q̈", "the method needs a quadratic cost")
+                return ("wrong", None, Said("not quadratic in q̈", "关于 q̈ 不是二次的"),
+                        Said("the method needs a quadratic cost", "该方法需要二次代价"))
             if np.linalg.eigvalsh((hess + hess.T) / 2).min() <= 1e-9:
-                return ("wrong", None, "not strictly convex in q̈: no unique minimiser",
-                        "the Hessian in q̈ is not positive definite")
+                return ("wrong", None, Said("not strictly convex in q̈: no unique minimiser",
+                                            "关于 q̈ 不是严格凸的：极小点不唯一"),
+                        Said("the Hessian in q̈ is not positive definite",
+                             "关于 q̈ 的 Hessian 矩阵不是正定的"))
             if "W" in env and env["W"].shape == hess.shape:
                 notes.append(_constant(list((hess / env["W"]).ravel())))
         factor = _constant([x for x in notes if x is not None]) if notes and None not in notes \
             else None
-        what = "a Lagrangian: objective + λᵀ(p̈ − Jq̈)" if "lambda" in rhs.symbols() else \
-            "an objective: a strictly convex quadratic in q̈"
-        extra = ""
+        what = (Said("a Lagrangian: objective + λᵀ(p̈ − Jq̈)", "拉格朗日函数：目标函数 + λᵀ(p̈ − Jq̈)")
+                if "lambda" in rhs.symbols() else
+                Said("an objective: a strictly convex quadratic in q̈", "目标函数：关于 q̈ 严格凸的二次函数"))
+        extra = NOTHING
         if factor is not None and abs(factor - 2) < 1e-9:
-            extra = "; its Hessian is 2W: the report's ½ q̈ᵀWq̈ times 2 (no ½), the same minimiser"
+            extra = Said("; its Hessian is 2W: the report's ½ q̈ᵀWq̈ times 2 (no ½), the same "
+                         "minimiser", "；其 Hessian 为 2W：是本报告 ½ q̈ᵀWq̈ 的两倍（不带 ½），极小点相同")
         elif factor is not None and abs(factor - 1) < 1e-9:
-            extra = "; its Hessian is W: the report's ½ q̈ᵀWq̈"
-        return ("correct", None, "", f"defines {lhs.text} as {what}{extra} ({DRAWS} random draws)")
+            extra = Said("; its Hessian is W: the report's ½ q̈ᵀWq̈", "；其 Hessian 为 W：即本报告的 ½ q̈ᵀWq̈")
+        return ("correct", None, NOTHING,
+                Said(f"defines {lhs.text} as {what.en}{extra.en} ({DRAWS} random draws)",
+                     f"定义 {lhs.text} 为{what.zh}{extra.zh}（{DRAWS} 次随机取值）"))
 
 
 # ---------------------------------------------------------------- helpers
 
 def _as_array(A: sp.Matrix) -> np.ndarray:
     return np.array(A.tolist(), dtype=float)
+
+
+_CJK_CHAR = "\u3000-\u303f\u4e00-\u9fff\uff00-\uffef"
+
+
+def _cjk_spacing(text: str) -> str:
+    """Chinese text as written in a folded YAML block: no space where a line break fell between
+    two Chinese characters or after Chinese punctuation.
+
+    >>> _cjk_spacing("末端执行器的 位置，  即 p")
+    '末端执行器的位置，即 p'
+    """
+    text = re.sub(f"(?<=[{_CJK_CHAR}]) +(?=[{_CJK_CHAR}\u2018-\u201f])", "", text)
+    return re.sub("(?<=[\u3000-\u303f\uff00-\uffef]) +", "", text)
+
+
+_HAN = "\u4e00-\u9fff"
+_LATIN = "A-Za-z0-9\u0370-\u03ff\u0300-\u036f\u1d00-\u1dbf\u2070-\u209f"
+
+
+def _zh_spacing(text: str) -> str:
+    """A space between Chinese characters and Latin or Greek letters and digits, as Chinese
+    typesetting has it ("计算所得的 τ 不同").
+
+    >>> _zh_spacing("该代价下的τ不同：第3个分量")
+    '该代价下的 τ 不同：第 3 个分量'
+    """
+    text = re.sub(f"(?<=[{_LATIN}])(?=[{_HAN}])", " ", text)
+    return re.sub(f"(?<=[{_HAN}])(?=[{_LATIN}])", " ", text)
+
+
+def _first_sentence_zh(text: str, width: int = 60) -> str:
+    """The first sentence of a Chinese text (up to the first 。), for the diagnosis column."""
+    head = text.split("。")[0].strip()
+    return head if len(head) <= width else head[:width - 1] + "…"
 
 
 def _first_sentence(text: str, width: int = 100) -> str:
@@ -972,24 +1095,25 @@ def _exact_ratio(num: sp.Expr, den: sp.Expr) -> sp.Expr | None:
     return r if not r.free_symbols else None
 
 
-def _entry_name(shape: tuple[int, int], k: int) -> str:
+def _entry_name(shape: tuple[int, int], k: int) -> Said:
     if 1 in shape:
-        return f"entry {k + 1}"
-    return f"entry ({k // shape[1] + 1}, {k % shape[1] + 1})"
+        return Said(f"entry {k + 1}", f"第 {k + 1} 个分量")
+    i, j = k // shape[1] + 1, k % shape[1] + 1
+    return Said(f"entry ({i}, {j})", f"第 ({i}, {j}) 个元素")
 
 
-def _factor_words(r: str) -> str:
+def _factor_words(r: str) -> Said:
     if r == "-1":
-        return "a sign"
-    return f"a missing factor {r}"
+        return Said("a sign", "符号相反")
+    return Said(f"a missing factor {r}", f"缺少因子 {r}")
 
 
-def _diagnose_value(claimed: sp.Matrix, computed: sp.Matrix, got, want) -> str:
+def _diagnose_value(claimed: sp.Matrix, computed: sp.Matrix, got, want) -> Said:
     """A short account of how a wrong value differs from the computed one."""
     shape = computed.shape
     if shape[0] == shape[1] > 1 and not all(_close(w, w.T) for w in want) and \
             all(_close(g, w.T) for g, w in zip(got, want)):
-        return "transposed"
+        return Said("transposed", "写成了转置")
     differ, factors = [], {}
     for k in range(len(computed)):
         g = [x.flat[k] for x in got]
@@ -1003,20 +1127,22 @@ def _diagnose_value(claimed: sp.Matrix, computed: sp.Matrix, got, want) -> str:
                 exact = _exact_ratio(computed[k], claimed[k])
                 factors[k] = sp.sstr(exact) if exact is not None else _fraction(ratio)
     if not differ:
-        return "differs only in the exact check"
+        return Said("differs only in the exact check", "仅在精确判定中不同")
     if len(differ) == len(computed) > 1 and len(factors) == len(differ) and \
             len(set(factors.values())) == 1:
-        return _factor_words(next(iter(factors.values()))) + " in every entry"
+        words = _factor_words(next(iter(factors.values())))
+        return Said(f"{words.en} in every entry", f"每个分量都{words.zh}")
     parts = []
     for k in differ:
         where = _entry_name(shape, k)
         if claimed[k] == 0:
-            parts.append(f"{where} is 0")
+            parts.append(Said(f"{where.en} is 0", f"{where.zh}为 0"))
         elif k in factors:
-            parts.append(f"{_factor_words(factors[k])} in {where}")
+            words = _factor_words(factors[k])
+            parts.append(Said(f"{words.en} in {where.en}", f"{where.zh}{words.zh}"))
         else:
-            parts.append(f"{where} differs")
-    return "; ".join(parts)
+            parts.append(Said(f"{where.en} differs", f"{where.zh}不同"))
+    return _join(parts)
 
 
 def _zero_as(node: MatrixNode, other: MatrixNode) -> MatrixNode:
@@ -1070,16 +1196,21 @@ def _evaluate_safe(node: MatrixNode, env) -> np.ndarray | None:
 def _mutations(node: MatrixNode):
     """(description, replacement) for the common slips at `node`: inverse, transpose."""
     square = node.shape[0] == node.shape[1] and node.shape != (1, 1)
+
+    def slip(en: str, zh: str, right: str) -> Said:
+        return Said(f"{en}: ${node.text}$ should be ${right}$", f"{zh}：${node.text}$ 应为 ${right}$")
     if node.op == "inv":
-        yield f"an inverse too many: ${node.text}$ should be ${node.args[0].text}$", node.args[0]
+        yield slip("an inverse too many", "多了一个逆", node.args[0].text), node.args[0]
     elif square and node.op != "num":
-        yield (f"a missing inverse: ${node.text}$ should be ${_wrap(node.text)}^{{-1}}$",
-               MatrixNode("inv", (node,), node.shape, text=f"{_wrap(node.text)}^{{-1}}"))
+        inverse = f"{_wrap(node.text)}^{{-1}}"
+        yield (slip("a missing inverse", "缺少一个逆", inverse),
+               MatrixNode("inv", (node,), node.shape, text=inverse))
     if node.op == "T" and square:
-        yield f"a transpose too many: ${node.text}$ should be ${node.args[0].text}$", node.args[0]
+        yield slip("a transpose too many", "多了一个转置", node.args[0].text), node.args[0]
     elif square and node.op not in ("num", "inv"):
-        yield (f"a missing transpose: ${node.text}$ should be ${_wrap(node.text)}^{{\\top}}$",
-               MatrixNode("T", (node,), node.shape, text=f"{_wrap(node.text)}^{{\\top}}"))
+        transpose = f"{_wrap(node.text)}^{{\\top}}"
+        yield (slip("a missing transpose", "缺少一个转置", transpose),
+               MatrixNode("T", (node,), node.shape, text=transpose))
 
 
 def _wrap(text: str) -> str:
@@ -1092,7 +1223,7 @@ def _wrap(text: str) -> str:
 
 
 def _diagnose_formula(lhs_text: str, rhs_text: str, lhs: MatrixNode, rhs: MatrixNode, envs
-                      ) -> tuple[str, str | None]:
+                      ) -> tuple[Said, str | None]:
     """The first repair that makes the formula hold, and the repaired formula as LaTeX."""
     left = [_evaluate_safe(lhs, e) for e in envs]
     right = [_evaluate_safe(rhs, e) for e in envs]
@@ -1103,9 +1234,12 @@ def _diagnose_formula(lhs_text: str, rhs_text: str, lhs: MatrixNode, rhs: Matrix
             ratios.extend((a[mask] / b[mask]).ravel())
         c = _constant(ratios)
         if c is not None and all(_close(a, c * b) for a, b in zip(left, right)):
-            words = "a sign" if abs(c + 1) < 1e-9 else f"a factor {_fraction(c)}"
-            return (f"{words}: the left side is {_fraction(c)} times the right",
-                    f"{lhs_text} = {_fraction(c)}\\,{_wrap(rhs_text)}")
+            r = _fraction(c)
+            words = Said("a sign", "符号相反") if abs(c + 1) < 1e-9 else \
+                Said(f"a factor {r}", f"相差因子 {r}")
+            return (Said(f"{words.en}: the left side is {r} times the right",
+                         f"{words.zh}：左边是右边的 {r} 倍"),
+                    f"{lhs_text} = {r}\\,{_wrap(rhs_text)}")
     for side, other, text, other_text, is_rhs in ((rhs, lhs, rhs_text, lhs_text, True),
                                                   (lhs, rhs, lhs_text, rhs_text, False)):
         for node in side.walk():
@@ -1122,4 +1256,4 @@ def _diagnose_formula(lhs_text: str, rhs_text: str, lhs: MatrixNode, rhs: Matrix
                     formula = (f"{other_text} = {repaired}" if is_rhs else
                                f"{repaired} = {other_text}")
                     return words, formula
-    return "the two sides differ", None
+    return Said("the two sides differ", "两边不相等"), None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 import subprocess
 import sys
 import time
@@ -142,7 +143,8 @@ def test_judge_json_is_plain_json(homework):
     assert json.loads(json.dumps(records)) == records
     assert len(records) == len(SEED["claims"])
     keys = {"id", "section", "kind", "quantity", "cost", "verdict", "claimed", "computed",
-            "diagnosis", "reason", "judged_by", "section_en", "claimed_latex", "original"}
+            "diagnosis", "reason", "judged_by", "section_en", "claimed_latex", "original",
+            "diagnosis_zh", "reason_zh"}
     assert all(set(r) == keys for r in records)
 
 
@@ -158,6 +160,16 @@ def test_judge_refuses_a_derivation_of_another_assignment(claims_file, homework,
 
 
 # ---------------------------------------------------------------- altered copies are wrong
+
+VALUE_DIAGNOSES_ZH = {
+    "a missing factor 2/5 in entry 2": "第 2 个分量缺少因子 2/5",
+    "entry 1 differs": "第 1 个分量不同",
+    "a missing factor 1/36 in entry 2": "第 2 个分量缺少因子 1/36",
+    "a missing factor sqrt(2) in entry 1": "第 1 个分量缺少因子 sqrt(2)",
+    "a sign in every entry": "每个分量都符号相反",
+    "a sign in entry (3, 3)": "第 (3, 3) 个元素符号相反",
+}
+
 
 @pytest.mark.parametrize("cid, latex, diagnosis", [
     # a changed coefficient: 2√2/3 -> 5√2/3 in entry 2 (a monomial, so a ratio)
@@ -187,6 +199,8 @@ def test_altered_values_are_wrong_with_a_diagnosis(claims_file, homework, cid, l
     v = verdict_of(claims_file([altered(cid, latex=latex)]), homework)
     assert v.verdict == "wrong"
     assert v.diagnosis == diagnosis
+    assert v.diagnosis_zh == VALUE_DIAGNOSES_ZH[diagnosis]
+    assert v.reason_zh.startswith("与计算所得的") and v.reason_zh.endswith(v.diagnosis_zh)
     assert v.computed.startswith("\\begin{pmatrix}")
 
 
@@ -199,6 +213,7 @@ def test_a_transposed_matrix_is_diagnosed(claims_file, homework):
     verdicts = judge(claims_file([wrong, right], symbols=names), homework).verdicts
     assert [v.verdict for v in verdicts] == ["wrong", "correct"]
     assert verdicts[0].diagnosis == "transposed"
+    assert verdicts[0].diagnosis_zh == "写成了转置"
 
 
 @pytest.mark.parametrize("cid, side, text, words", [
@@ -221,6 +236,10 @@ def test_altered_formulas_are_wrong_with_a_diagnosis(claims_file, homework, cid,
     v = judge(claims_file([BY_ID[lagrangian], altered(cid, **{side: text})]), homework).verdicts[1]
     assert v.verdict == "wrong"
     assert v.diagnosis.replace("$", "").startswith(words), v.diagnosis  # math is set in $...$
+    zh = {"a missing inverse": "缺少一个逆", "a factor 2": "相差因子 2",
+          "the two sides differ": "两边不相等", "a missing transpose": "缺少一个转置"}
+    assert v.diagnosis_zh.startswith(next(z for e, z in zh.items() if words.startswith(e)))
+    assert re.search("[\u4e00-\u9fff]", v.reason_zh), v.reason_zh
 
 
 def test_a_formula_without_its_given_is_wrong(claims_file, homework):
@@ -386,3 +405,17 @@ def test_command_returns_1_when_a_claim_is_unparsed(claims_file, capsys):
         json = True
     assert command(Args) == 1
     assert json.loads(capsys.readouterr().out)["claims"][0]["verdict"] == "unparsed"
+
+
+def test_every_wrong_claim_of_the_seed_is_explained_in_chinese(seed):
+    for v in seed.values():
+        if v.verdict != "correct":
+            assert re.search("[\u4e00-\u9fff]", v.diagnosis_zh), v.id
+            assert re.search("[\u4e00-\u9fff]", v.reason_zh), v.id
+
+
+def test_docstring_examples():
+    import doctest
+    from derivations import claims
+    outcome = doctest.testmod(claims)
+    assert outcome.attempted > 0 and outcome.failed == 0

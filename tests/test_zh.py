@@ -12,13 +12,15 @@ import pytest
 from pypdf import PdfReader
 
 from derivations.notation import number
-from tests.conftest import ROOT
+from tests.conftest import HOMEWORK, ROOT
+
+CLAIMS = ROOT / "data" / "homework_claims.yaml"
 
 HEADINGS = ("题目", "模型", "运动学", "动力学", "问题分析", "各代价函数下的解", "结果汇总",
             "数值验证", "生成信息")
 # Words that stay in Latin letters in the Chinese prose: names, tools, file names.
 LATIN_OK = {"KKT", "Moore", "Penrose", "SLSQP", "scipy", "sympy", "pandoc", "typst", "sha",
-            "Hollerbach", "Suh", "rad"}  # names, units
+            "Hollerbach", "Suh", "rad", "Gibbs", "Appell", "Hessian"}  # names, units
 
 
 def run_report(results: Path, out: Path, env: dict | None = None) -> subprocess.CompletedProcess:
@@ -88,6 +90,42 @@ def test_zh_prose_is_chinese(zh_report):
     body = re.sub(r"^Table:", " ", body, flags=re.M)  # pandoc's caption marker
     words = set(re.findall(r"[A-Za-z]{3,}", body)) - LATIN_OK
     assert not words, sorted(words)
+
+
+@pytest.fixture(scope="module")
+def zh_with_claims(tmp_path_factory):
+    """The homework's zh edition with the submission's claims judged (the errata, the
+    corrections in the cost sections)."""
+    out = tmp_path_factory.mktemp("zh-claims")
+    done = subprocess.run([sys.executable, "-m", "derivations", "build", str(HOMEWORK),
+                           "--out", str(out), "--claims", str(CLAIMS), "--random-cases", "0",
+                           "--no-motion", "--edition", "zh", "--formats", "tex"],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_zh_errata_and_corrections_are_chinese(zh_with_claims):
+    """The judge's diagnoses and reasons, and the claims file's reasons, in Chinese."""
+    zh = (zh_with_claims / "homework.zh.md").read_text(encoding="utf-8")
+    errata = zh.split("\n# 勘误\n", 1)[1].split("\n# ", 1)[0]
+    corrections = re.findall(r"^> \*\*更正\*\*.*$", zh, flags=re.M)
+    diagnoses = re.findall(r"^诊断：.*$", errata, flags=re.M)
+    assert len(corrections) == 7 and len(diagnoses) == 3  # analysis.notation: errata only
+    assert "诊断：第 3 个分量缺少因子 1/24。" in diagnoses
+    assert diagnoses[-1].startswith("诊断：缺少一个逆：")
+    assert "不成立：缺少一个逆" in zh and "与计算所得的该代价下的 τ 不同" in zh
+    for text in [errata, *corrections]:
+        assert not set(re.findall(r"[A-Za-z]{3,}", prose(text))) - LATIN_OK, text[:200]
+
+
+def prose(markdown: str) -> str:
+    """`markdown` without its math, code, ids and tables' markup: the words a reader reads."""
+    body = re.sub(r"\$\$.*?\$\$", " ", markdown, flags=re.S)
+    body = re.sub(r"\$[^$]*\$", " ", body)
+    body = re.sub(r"`[^`]*`", " ", body)
+    body = re.sub(r"\{#[^}]*\}", " ", body)
+    return re.sub(r"^Table:", " ", body, flags=re.M)
 
 
 def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(zh_report, tmp_path):
