@@ -8,7 +8,7 @@ from __future__ import annotations
 from typing import Any
 
 from .formulas import FORMULAS
-from .notation import number
+from .notation import number, unit
 
 COST_SYMBOLS = {"joint": "A", "absolute": "B", "inertia": "C", "torque": "D"}
 # What each rule minimises, as the report writes it (x = q̈ or τ).
@@ -106,7 +106,8 @@ def build(results: dict[str, Any], *, provenance: dict[str, str], figures: dict[
         "redundant": n > 2, "costs_agree": agree,
         "parameters": [{"name": k, **v, "value": number(results["parameters"][k])
                         if results["parameters"][k] is not None else None,
-                        "exact": v["exact"]["latex"] if v["exact"] else None}
+                        "exact": v["exact"]["latex"] if v["exact"] else None,
+                        "unit": unit(v["unit"])}
                        for k, v in results["parameter_info"].items()],
         "symbolic_parameters": [k for k, v in results["parameters"].items() if v is None],
         "links": results["robot"]["links"],

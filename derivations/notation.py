@@ -32,3 +32,18 @@ def number(value: float | None, digits: int = 4) -> str:
     if value == 0:
         return "0"
     return f"{value:.{digits}g}".replace("e+0", "e").replace("e-0", "e-")
+
+
+_SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def unit(text: str | None) -> str | None:
+    """A unit as an assignment writes it, as a table prints it: powers raised, products dotted.
+
+    >>> unit("m/s^2"), unit("kg*m^2"), unit("N*m"), unit("s^-1"), unit("kg")
+    ('m/s²', 'kg·m²', 'N·m', 's⁻¹', 'kg')
+    """
+    if not text:
+        return text
+    raised = re.sub(r"\^\(?(-?\d+)\)?", lambda m: m.group(1).translate(_SUPERSCRIPTS), text)
+    return re.sub(r"\s*\*\s*", "·", raised)

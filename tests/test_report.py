@@ -183,3 +183,17 @@ def test_figures_are_reused_only_while_their_inputs_are_unchanged(homework_repor
     report.build(out / "results.json", out, formats=("html",), log=lines.append)
     assert not any("reused" in line for line in lines)
     assert (out / "figures" / "tau.svg").read_bytes() != before
+
+
+def test_units_are_typeset(homework_report):
+    """The assignment writes m/s^2; the parameter table prints m/s²."""
+    md = (homework_report / "homework.md").read_text()
+    assert "| 9.81 | m/s² |" in md and "m/s^2" not in md
+
+
+def test_unit_notation():
+    import doctest
+    from derivations import notation
+    assert notation.unit("kg*m^2/s^-2") == "kg·m²/s⁻²"
+    outcome = doctest.testmod(notation)
+    assert outcome.attempted > 0 and outcome.failed == 0
