@@ -11,6 +11,7 @@ from typing import Any
 
 import jinja2
 from jinja2 import nodes
+from jinja2.exceptions import SecurityError
 from jinja2.sandbox import SandboxedEnvironment
 
 from .errors import InputError
@@ -31,6 +32,29 @@ def latex_filter(value: Any) -> str:
     return value if isinstance(value, str) else to_latex(value)
 
 
+MAX_BUILT = 1_000_000  # characters or items a template may build with one `*`
+MAX_EXPONENT = 1_000   # of an integer power above 1 in magnitude
+
+
+class Sandbox(SandboxedEnvironment):
+    """jinja2's sandbox, with `*` and `**` bounded: a template cannot exhaust the memory or the
+    time of a build with `'a' * 10**9` or `9**9**9` (jinja2 bounds range() itself)."""
+
+    intercepted_binops = frozenset({"*", "**"})
+
+    def call_binop(self, context, operator: str, left: Any, right: Any) -> Any:
+        if operator == "**" and isinstance(right, int) and right > MAX_EXPONENT \
+                and isinstance(left, (int, float)) and abs(left) > 1:
+            raise SecurityError(f"{left!r} ** {right!r}: an exponent above {MAX_EXPONENT}")
+        if operator == "*":
+            for items, count in ((left, right), (right, left)):
+                if isinstance(items, (str, list, tuple)) and isinstance(count, int) \
+                        and len(items) * count > MAX_BUILT:
+                    raise SecurityError(f"a {type(items).__name__} of {len(items)} times "
+                                        f"{count}: more than {MAX_BUILT:,} in one product")
+        return super().call_binop(context, operator, left, right)
+
+
 def environment(name: str, edition: str, root: Path = TEMPLATES) -> SandboxedEnvironment:
     edition_dir = root / edition
     if not edition_dir.is_dir():
@@ -40,7 +64,7 @@ def environment(name: str, edition: str, root: Path = TEMPLATES) -> SandboxedEnv
     search = [str(d) for d in (override, edition_dir) if d.is_dir()]
     if override == edition_dir:
         search = [str(edition_dir)]
-    env = SandboxedEnvironment(
+    env = Sandbox(
         loader=jinja2.ChoiceLoader([
             jinja2.PrefixLoader({"base": jinja2.FileSystemLoader(str(edition_dir))}),
             jinja2.FileSystemLoader(search)]),

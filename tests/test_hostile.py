@@ -298,6 +298,9 @@ TEMPLATE_ESCAPES = [
     "<< '{0.__class__}'.format(title) >>",
     "<< title.__class__.__subclasses__ >>",
     "<< range(10**9)|list|length >>",
+    "<< 'a' * 10**9 >>",
+    "<< (10**9 * [0])|length >>",
+    "<< 9 ** 9999999 >>",
     "<< undefined_name >>",
     "<< os.system('touch {box}/CANARY') >>",
 ]
