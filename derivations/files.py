@@ -1,9 +1,12 @@
 """Writing outputs without ever leaving a half-written file or folder behind."""
 from __future__ import annotations
 
+import ctypes
+import errno
 import fcntl
 import os
 import shutil
+import stat
 import tempfile
 import time
 from pathlib import Path
@@ -27,21 +30,68 @@ def write_atomic(path: Path, data: str | bytes) -> Path:
 def replace_dir(staging: Path, target: Path) -> None:
     """Move a fully built `staging` folder into place as `target`, keeping the old one until then.
 
-    Files in `target` that the build does not produce (other editions, say) are kept. Two
-    builds that finish at once take turns (a lock file .<target>.lock beside `target`), so the
-    folder never mixes their files.
+    Files in `target` that the build does not produce (other editions, say) are kept: they are
+    linked into `staging` first, and then the two folders are swapped in one atomic step
+    (Linux's renameat2 RENAME_EXCHANGE), so that a reader, or a build killed at any moment, sees
+    either the old folder or the new one, never a mix. Where the swap is not available the files
+    are moved one by one. Two builds that finish at once take turns (a lock file
+    .<target>.lock beside `target`).
     """
-    target = Path(target)
+    target, staging = Path(target), Path(staging)
     target.parent.mkdir(parents=True, exist_ok=True)
     with open(target.parent / f".{target.name}.lock", "a") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes, or the process dies
-        for item in sorted(Path(staging).rglob("*")):
+        if not target.exists():
+            os.chmod(staging, 0o777 & ~_umask())  # mkdtemp made it private
+            os.rename(staging, target)
+            return
+        for item in sorted(target.rglob("*")):
+            kept = staging / item.relative_to(target)
+            if item.is_file() and not kept.exists():
+                kept.parent.mkdir(parents=True, exist_ok=True)
+                try:
+                    os.link(item, kept)
+                except OSError:
+                    shutil.copy2(item, kept)
+        os.chmod(staging, stat.S_IMODE(target.stat().st_mode))
+        if exchange(staging, target):
+            shutil.rmtree(staging, ignore_errors=True)  # the old folder, now at staging's path
+            return
+        for item in sorted(staging.rglob("*")):
             if item.is_dir():
                 continue
             dest = target / item.relative_to(staging)
             dest.parent.mkdir(parents=True, exist_ok=True)
             os.replace(item, dest)
     shutil.rmtree(staging, ignore_errors=True)
+
+
+def exchange(a: Path, b: Path) -> bool:
+    """Swap two paths in one atomic step; False where the system cannot (not Linux, an old
+    kernel, a file system without RENAME_EXCHANGE)."""
+    try:
+        renameat2 = ctypes.CDLL(None, use_errno=True).renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    if renameat2(at_fdcwd, os.fsencode(str(a)), at_fdcwd, os.fsencode(str(b)),
+                 rename_exchange) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.EOPNOTSUPP, errno.EXDEV):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+def _umask() -> int:
+    """The process's umask, read without setting it (os.umask would, for every thread)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    return 0o022
 
 
 STALE_SECONDS = 3600  # a build takes seconds; a staging folder this old is a killed build's

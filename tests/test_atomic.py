@@ -9,8 +9,10 @@ import os
 import re
 import shutil
 import signal
+import stat
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import xml.etree.ElementTree as ET
@@ -156,3 +158,47 @@ def test_two_builds_at_once_do_not_mix_and_stale_staging_goes(report_copy):
     assert_consistent(report_copy)
     assert not stale.exists()
     assert [p.name for p in parent.iterdir() if p.name.startswith(".homework.build-")] == []
+
+
+def test_replace_dir_swaps_the_whole_folder_and_keeps_what_it_does_not_build(tmp_path):
+    target = tmp_path / "report"
+    (target / "figures").mkdir(parents=True)
+    for name, text in (("a.md", "old"), ("other.zh.md", "zh"), ("figures/x.svg", "old")):
+        (target / name).write_text(text)
+    os.chmod(target, 0o750)
+    staging = Path(tempfile.mkdtemp(prefix=".report.build-", dir=tmp_path))
+    (staging / "figures").mkdir()
+    (staging / "a.md").write_text("new")
+    (staging / "figures" / "x.svg").write_text("new")
+    inode = target.stat().st_ino
+    files.replace_dir(staging, target)
+    assert {p.relative_to(target).as_posix(): p.read_text() for p in target.rglob("*")
+            if p.is_file()} == {"a.md": "new", "other.zh.md": "zh", "figures/x.svg": "new"}
+    assert not staging.exists()
+    assert stat.S_IMODE(target.stat().st_mode) == 0o750
+    assert target.stat().st_ino != inode  # one swap of folders, not files moved one by one
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".report.lock", "report"]
+
+
+def test_a_build_stopped_before_the_swap_leaves_the_old_folder(tmp_path, monkeypatch):
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "a.md").write_text("old")
+    staging = tmp_path / ".report.build-x"
+    staging.mkdir()
+    (staging / "a.md").write_text("new")
+    (staging / "b.md").write_text("new")
+
+    def killed(a, b):
+        raise KeyboardInterrupt  # as far as the folder goes, the same as a SIGKILL here
+    monkeypatch.setattr(files, "exchange", killed)
+    with pytest.raises(KeyboardInterrupt):
+        files.replace_dir(staging, target)
+    assert [p.name for p in target.iterdir()] == ["a.md"] and (target / "a.md").read_text() == "old"
+
+
+def test_a_new_report_folder_is_readable(tmp_path):
+    staging = Path(tempfile.mkdtemp(prefix=".r.build-", dir=tmp_path))
+    (staging / "a.md").write_text("x")
+    files.replace_dir(staging, tmp_path / "r")
+    assert stat.S_IMODE((tmp_path / "r").stat().st_mode) & 0o055 == 0o055 & ~files._umask()
