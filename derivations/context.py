@@ -170,17 +170,20 @@ def _motion(data: dict | None, costs: list[dict]) -> dict[str, Any] | None:
 
 
 def _claims(claims: list[dict] | None) -> dict[str, Any]:
-    """Verdict counts, and the wrong claims grouped by the cost whose section they stand in."""
+    """Verdict counts, and the wrong claims grouped by the cost whose section they stand in;
+    those of a section without a cost (the analysis of the problem) go to the method."""
     if not claims:
-        return {"claim_counts": None, "corrections": {}}
+        return {"claim_counts": None, "corrections": {}, "method_corrections": []}
     counts = {v: sum(c["verdict"] == v for c in claims) for v in ("correct", "wrong", "unparsed")}
     section_cost = {c["section"]: c["cost"] for c in claims if c.get("cost")}
     corrections: dict[str, list[dict]] = {}
+    method: list[dict] = []
     for c in claims:
         cost = c.get("cost") or section_cost.get(c["section"])
-        if c["verdict"] != "correct" and cost:
-            corrections.setdefault(cost, []).append(c)
-    return {"claim_counts": {"total": len(claims), **counts}, "corrections": corrections}
+        if c["verdict"] != "correct":
+            (corrections.setdefault(cost, []) if cost else method).append(c)
+    return {"claim_counts": {"total": len(claims), **counts}, "corrections": corrections,
+            "method_corrections": method}
 
 
 def _entries(m: dict) -> list[dict[str, Any]]:

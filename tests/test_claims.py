@@ -419,3 +419,15 @@ def test_docstring_examples():
     from derivations import claims
     outcome = doctest.testmod(claims)
     assert outcome.attempted > 0 and outcome.failed == 0
+
+
+def test_wrong_claims_are_placed_in_the_section_they_correct(homework):
+    """A claim about a cost goes to that cost's section; one of the problem's analysis (a section
+    without a cost) to the method."""
+    from derivations.context import _claims
+    placed = _claims(judge_json(CLAIMS_PATH, homework))
+    assert [c["id"] for c in placed["method_corrections"]] == ["analysis.notation"]
+    assert {cost: [c["id"] for c in cs] for cost, cs in placed["corrections"].items()} == {
+        "joint": ["A.meaning"], "absolute": ["B.meaning", "B.tau"],
+        "inertia": ["C.meaning", "C.tau"], "torque": ["D.stationarity_variable", "D.lambda"]}
+    assert placed["claim_counts"] == {"total": 50, "correct": 42, "wrong": 8, "unparsed": 0}
