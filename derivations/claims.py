@@ -272,7 +272,16 @@ def _read(path: str | Path) -> _Spec:
     source = str(path)
     _, lines, _ = read_yaml(Path(path), source)  # syntax errors and the line of every key
     # The data itself through PyYAML's own loader, which resolves merge keys (<<: *anchor).
-    data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    try:
+        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except yaml.MarkedYAMLError as exc:  # e.g. a merge key (<<) whose value is not a mapping
+        mark = exc.problem_mark or exc.context_mark
+        raise InputError(f"YAML error: {exc.problem}", file=source,
+                         line=mark.line + 1 if mark else None,
+                         accepted="merge keys (<<) whose value is a mapping or a list of "
+                                  "mappings") from None
+    except yaml.YAMLError as exc:
+        raise InputError("YAML error: " + " ".join(str(exc).split()), file=source) from None
     if not isinstance(data, dict):
         raise InputError("expected a mapping with keys " + ", ".join(sorted(TOP_KEYS)), file=source)
     spec = _Spec(source, Path(), {}, [], lines)

@@ -431,3 +431,15 @@ def test_wrong_claims_are_placed_in_the_section_they_correct(homework):
         "joint": ["A.meaning"], "absolute": ["B.meaning", "B.tau"],
         "inertia": ["C.meaning", "C.tau"], "torque": ["D.stationarity_variable", "D.lambda"]}
     assert placed["claim_counts"] == {"total": 50, "correct": 42, "wrong": 8, "unparsed": 0}
+
+
+@pytest.mark.parametrize("text", [
+    "<<: # a merge key with no mapping (found by the fuzz test)\nassignment: homework.yaml\n",
+    "base: &b 1\nclaims:\n  - <<: *b\n    id: x\n",
+])
+def test_a_bad_merge_key_is_an_input_error(tmp_path, homework, text):
+    path = tmp_path / "claims.yaml"
+    path.write_text(text)
+    with pytest.raises(InputError, match="for merging") as info:
+        judge(path, homework)
+    assert info.value.file == str(path) and info.value.line is not None
