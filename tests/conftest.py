@@ -1,7 +1,15 @@
+import os
 import textwrap
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# The fuzz tests draw the same examples on every run, so that a CI run fails only for a change
+# in the code; HYPOTHESIS_PROFILE=explore draws new random ones on each run, to hunt for failures.
+settings.register_profile("default", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 ROOT = Path(__file__).resolve().parent.parent
 HOMEWORK = ROOT / "data" / "homework.yaml"
