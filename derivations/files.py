@@ -9,6 +9,7 @@ import shutil
 import stat
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -38,21 +39,22 @@ def replace_dir(staging: Path, target: Path) -> None:
     .<target>.lock beside `target`).
     """
     target, staging = Path(target), Path(staging)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target.parent / f".{target.name}.lock", "a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes, or the process dies
+    with folder_lock(target):
         if not target.exists():
             os.chmod(staging, 0o777 & ~_umask())  # mkdtemp made it private
             os.rename(staging, target)
             return
         for item in sorted(target.rglob("*")):
             kept = staging / item.relative_to(target)
-            if item.is_file() and not kept.exists():
-                kept.parent.mkdir(parents=True, exist_ok=True)
-                try:
-                    os.link(item, kept)
-                except OSError:
-                    shutil.copy2(item, kept)
+            if not item.is_file() or kept.exists() or _temporary(item):
+                continue
+            kept.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                os.link(item, kept)
+            except FileNotFoundError:
+                continue  # gone meanwhile (not under the lock: another program's file)
+            except OSError:
+                shutil.copy2(item, kept)
         os.chmod(staging, stat.S_IMODE(target.stat().st_mode))
         if exchange(staging, target):
             shutil.rmtree(staging, ignore_errors=True)  # the old folder, now at staging's path
@@ -64,6 +66,22 @@ def replace_dir(staging: Path, target: Path) -> None:
             dest.parent.mkdir(parents=True, exist_ok=True)
             os.replace(item, dest)
     shutil.rmtree(staging, ignore_errors=True)
+
+
+@contextmanager
+def folder_lock(target: Path):
+    """Hold the lock of the folder `target` (a file .<name>.lock beside it): the writers of a
+    report folder take turns. Released when the block ends, or the process dies."""
+    target = Path(target).resolve()
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.parent / f".{target.name}.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def _temporary(path: Path) -> bool:
+    """A file write_atomic has not finished (.<name>.<random>.tmp): never carried over."""
+    return path.name.startswith(".") and path.name.endswith(".tmp")
 
 
 def exchange(a: Path, b: Path) -> bool:

@@ -180,6 +180,17 @@ def test_replace_dir_swaps_the_whole_folder_and_keeps_what_it_does_not_build(tmp
     assert sorted(p.name for p in tmp_path.iterdir()) == [".report.lock", "report"]
 
 
+def test_unfinished_writes_are_not_carried_into_the_new_folder(tmp_path):
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "results.json").write_text("{}")
+    (target / ".results.json.x1y2.tmp").write_text("half")  # a write_atomic killed midway
+    staging = Path(tempfile.mkdtemp(prefix=".report.build-", dir=tmp_path))
+    (staging / "a.md").write_text("new")
+    files.replace_dir(staging, target)
+    assert sorted(p.name for p in target.iterdir()) == ["a.md", "results.json"]
+
+
 def test_a_build_stopped_before_the_swap_leaves_the_old_folder(tmp_path, monkeypatch):
     target = tmp_path / "report"
     target.mkdir()
