@@ -21,18 +21,18 @@ from pathlib import Path
 
 from .assignment import Assignment, load
 from .errors import InputError
-from .files import remove_stale, write_atomic
+from .files import folder_lock, remove_stale, write_atomic
 
 PACKAGE = Path(__file__).resolve().parent
 LIBRARIES = ("sympy", "numpy", "scipy", "PyYAML")
 DIGEST_KEY = "inputs_sha256"  # in results.json
-STORED_CHECKS = PACKAGE.parent / ".cache" / "checks"  # the random arms' results (checks.stored)
+SERIES_KEY = "trajectory_sha256"  # in results.json: the trajectory.json written with it
 
 
 def inputs_digest(assignment: Path, *, claims: Path | None, random_cases: int,
                   no_motion: bool) -> str:
-    """sha256 of everything results.json is computed from."""
-    from .version import code_version
+    """sha256 of everything results.json is computed from. (Not the git version the report
+    prints: a template edit makes that `-dirty` but changes no result.)"""
     digest = hashlib.sha256()
 
     def part(label: str, data: bytes) -> None:
@@ -48,33 +48,41 @@ def inputs_digest(assignment: Path, *, claims: Path | None, random_cases: int,
     part("paths", json.dumps([os.path.relpath(os.path.abspath(p)) if p else None
                               for p in (assignment, claims)]).encode())
     part("options", json.dumps({"random_cases": random_cases, "no_motion": no_motion}).encode())
-    part("versions", json.dumps([code_version(), sys.version]
-                                + [metadata.version(lib) for lib in LIBRARIES]).encode())
+    part("versions", json.dumps([sys.version] + [metadata.version(lib) for lib in LIBRARIES])
+         .encode())
     for source in sorted(PACKAGE.rglob("*.py")):
         part(str(source.relative_to(PACKAGE)), source.read_bytes())
     return digest.hexdigest()
 
 
 def up_to_date(out: Path, digest: str) -> bool:
-    """Whether out/results.json (and its motion, if it has one) was computed from `digest`."""
+    """Whether out/results.json, and the motion beside it if it has one, were computed from
+    `digest` (results.json records the motion file's sha256 too)."""
     try:
         results = json.loads((out / "results.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return False
     if not isinstance(results, dict) or results.get(DIGEST_KEY) != digest:
         return False
-    return "trajectory" not in results or (out / "trajectory.json").is_file()
+    if "trajectory" not in results:
+        return True
+    try:
+        series = (out / "trajectory.json").read_bytes()
+    except OSError:
+        return False
+    return hashlib.sha256(series).hexdigest() == results.get(SERIES_KEY)
 
 
 def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200,
             claims: Path | None = None, no_motion: bool = False, digest: str | None = None,
-            check_workers: int | None = None, figures: Callable | None = None,
+            figures: Callable | None = None,
             log=print) -> Path:
     """Derive, simulate the motion, check, judge the claims; write out/results.json.
 
     figures(data, series), if given, is called as soon as what the figures show is known (the
     results without the checks and claims, and the motion's series), so that they can be drawn
     while the checks run."""
+    from .checks import stored
     from .derive import derivation
     from .results import dumps, extend, to_json
     from .solutions import NEAR_SINGULAR, condition_number
@@ -106,7 +114,7 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
         values = {s: a.values.get(s, 1) for s in a.symbols.values()}
         checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
                                            model=d.model, random_cases=random_cases,
-                                           workers=check_workers, stored=STORED_CHECKS))
+                                           stored=stored.DIRECTORY))
         log(f"checks  {time.perf_counter() - start:6.2f} s  {len(checks)} checks passed")
     judged = None
     if claims:
@@ -119,9 +127,13 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
     if digest is not None:
         data[DIGEST_KEY] = digest
     out = Path(out)
-    if series is not None:
-        write_atomic(out / "trajectory.json", json.dumps(series) + "\n")
-    write_atomic(out / "results.json", dumps(data))
+    series_text = None if series is None else json.dumps(series) + "\n"
+    if series_text is not None:
+        data[SERIES_KEY] = hashlib.sha256(series_text.encode()).hexdigest()
+    with folder_lock(out):  # not while a report build swaps the folder
+        if series_text is not None:
+            write_atomic(out / "trajectory.json", series_text)
+        write_atomic(out / "results.json", dumps(data))
     log(f"results          {out / 'results.json'}")
     return out / "results.json"
 
@@ -138,32 +150,35 @@ def build(assignment: Path, out: Path, *, editions: tuple[str, ...] = ("en",),
     import shutil
     import tempfile
 
-    from . import drawing, report
+    from . import drawing, publish, report
+    if "zh" in editions and "pdf" in formats and engine == "typst":
+        publish.find_cjk_fonts()  # before anything is derived or written
     out = Path(out)
+    here = out.resolve()  # the folder's own name and parent, also for `--out .`
     digest = inputs_digest(Path(assignment), claims=Path(claims) if claims else None,
                            random_cases=random_cases, no_motion=no_motion)
     reuse = up_to_date(out, digest)
-    if reuse:
-        motion = "trajectory" in json.loads((out / "results.json").read_text(encoding="utf-8"))
-    else:
+    executor = None  # on reuse the figures are reused too, unless they are missing
+    if not reuse:
         a = load(assignment)
         motion = a.trajectory is not None and not no_motion
-    # Forked before any thread starts; the checks then fork nothing more (check_workers=1).
-    executor = drawing.pool(len(report.STILL) + (len(report.MOTION) if motion else 0))
+        # Forked before any thread starts (nothing else in a build forks).
+        executor = drawing.pool(len(report.STILL) + (len(report.MOTION) if motion else 0))
     prepared: list[report.Prepared] = []
+    folders: list[Path] = []
 
     def figures(data: dict, series: dict | None) -> None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        remove_stale(out.parent, f".{out.name}.figures-")  # what a killed build left
-        folder = Path(tempfile.mkdtemp(prefix=f".{out.name}.figures-", dir=out.parent))
-        prepared.append(report.prepare_figures(data, series, folder, executor))
+        here.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale(here.parent, f".{here.name}.figures-")  # what a killed build left
+        folders.append(Path(tempfile.mkdtemp(prefix=f".{here.name}.figures-", dir=here.parent)))
+        prepared.append(report.prepare_figures(data, series, folders[-1], executor))
 
     try:
         if reuse:
             log(f"results          {out / 'results.json'}  (inputs unchanged, reused)")
         else:
             results(a, out, random_cases=random_cases, claims=claims, no_motion=no_motion,
-                    digest=digest, check_workers=1, figures=figures, log=log)
+                    digest=digest, figures=figures, log=log)
         pending = list(prepared)  # the first edition moves them into place; the rest reuse
         return {edition: report.build(out / "results.json", out, edition=edition,
                                       engine=engine, formats=formats, executor=executor,
@@ -172,6 +187,7 @@ def build(assignment: Path, out: Path, *, editions: tuple[str, ...] = ("en",),
     finally:
         for p in prepared:
             p.drawing.stop()
-            shutil.rmtree(p.folder, ignore_errors=True)
+        for folder in folders:
+            shutil.rmtree(folder, ignore_errors=True)
         if executor is not None:
             executor.shutdown(cancel_futures=True)

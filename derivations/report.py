@@ -22,6 +22,7 @@ from .drawing import Drawing, Job
 from .errors import InputError
 from .files import remove_stale, replace_dir
 from .render import render
+from .version import code_version
 
 FORMATS = ("pdf", "html", "tex")
 
@@ -40,7 +41,7 @@ def build_date() -> str:
 def provenance(results: dict[str, Any]) -> dict[str, str]:
     v = versions()
     return {"assignment": results["source"]["path"], "assignment_sha256": results["source"]["sha256"],
-            "code_version": results.get("code_version", ""), "build_date": build_date(),
+            "code_version": code_version(), "build_date": build_date(),
             "sympy": v["sympy"], "pandoc": v["pandoc"], "typst": v["typst"]}
 
 
@@ -191,13 +192,19 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
     out_dir.mkdir(parents=True, exist_ok=True)
     if edition == "zh" and "pdf" in formats and engine == "typst":
         publish.find_cjk_fonts()  # a missing font stops the build before anything is drawn
-    remove_stale(out_dir.parent, f".{stem}.build-")
-    staging = Path(tempfile.mkdtemp(prefix=f".{stem}.build-", dir=out_dir.parent))
+    here = out_dir.resolve()  # staging beside the folder, also for `--out .`
+    remove_stale(here.parent, f".{stem}.build-")
+    staging = Path(tempfile.mkdtemp(prefix=f".{stem}.build-", dir=here.parent))
     drawing = own = None
     try:
         jobs = figure_jobs(results, staging / "figures", read_series(results, results_path.parent))
         key, figs = figure_key(jobs), figure_paths(jobs)
         (staging / "figures").mkdir(parents=True, exist_ok=True)
+
+        def write_key() -> None:
+            (staging / "figures" / FIGURE_KEY).write_text(
+                json.dumps({"key": key, "figures": figs}, indent=1) + "\n", encoding="utf-8")
+
         wait, note = None, "unchanged, reused"
         if prepared is not None and prepared.key == key:
             def wait() -> None:  # drawn during the checks: move them into place
@@ -215,10 +222,6 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
                 drawing.wait()
                 write_key()
             note = "beside the text's conversion"
-
-        def write_key() -> None:
-            (staging / "figures" / FIGURE_KEY).write_text(
-                json.dumps({"key": key, "figures": figs}, indent=1) + "\n", encoding="utf-8")
 
         t = time.perf_counter()
         prov = provenance(results)
@@ -238,7 +241,7 @@ def build(results_path: Path, out_dir: Path, *, edition: str = "en", engine: str
         for step in ("pdf", "html", "tex"):
             if step in done.seconds:
                 log(f"{step:<7} {done.seconds[step]:6.2f} s")
-        replace_dir(staging, out_dir)
+        replace_dir(staging, here)
     except BaseException:
         import shutil
         if drawing is not None:

@@ -102,12 +102,48 @@ def test_the_digest_follows_every_input(tmp_path, monkeypatch):
     assert build.inputs_digest(assignment, **base) != second
 
 
-def test_a_results_json_without_its_motion_is_not_reused(tmp_path):
-    (tmp_path / "results.json").write_text(json.dumps({build.DIGEST_KEY: "d",
-                                                        "trajectory": {}}))
-    assert not build.up_to_date(tmp_path, "d")
-    (tmp_path / "trajectory.json").write_text("{}")
+def test_a_results_json_without_its_own_motion_is_not_reused(tmp_path):
+    import hashlib
+    series = b'{"series": {}}\n'
+    (tmp_path / "results.json").write_text(json.dumps({
+        build.DIGEST_KEY: "d", "trajectory": {},
+        build.SERIES_KEY: hashlib.sha256(series).hexdigest()}))
+    assert not build.up_to_date(tmp_path, "d")  # no trajectory.json
+    (tmp_path / "trajectory.json").write_bytes(b'{"series": {"other run": 1}}\n')
+    assert not build.up_to_date(tmp_path, "d")  # another run's motion
+    (tmp_path / "trajectory.json").write_bytes(series)
     assert build.up_to_date(tmp_path, "d") and not build.up_to_date(tmp_path, "e")
+
+
+def test_the_digest_ignores_the_git_version(tmp_path, monkeypatch):
+    """Editing a template makes the printed version -dirty; the results stay what they were."""
+    from derivations import version
+    before = build.inputs_digest(MOVING, claims=None, random_cases=10, no_motion=False)
+    monkeypatch.setattr(version, "code_version", lambda: "0.1.0+gabcdef-dirty")
+    assert build.inputs_digest(MOVING, claims=None, random_cases=10, no_motion=False) == before
+
+
+def test_report_into_the_working_folder(built, tmp_path):
+    """`--out .`: the staging folder goes beside the folder, not into it."""
+    _, out = built
+    here = tmp_path / "here"
+    shutil.copytree(out, here)
+    done = subprocess.run([sys.executable, "-m", "derivations", "report", "results.json",
+                           "--out", ".", "--formats", "tex"], cwd=here, capture_output=True,
+                          text=True, env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
+    assert done.returncode == 0, done.stderr
+    assert not [p for p in here.rglob(".*build-*")] and (here / "homework_moving.tex").is_file()
+
+
+def test_a_missing_cjk_font_stops_the_build_before_anything(tmp_path):
+    empty = tmp_path / "no-fonts"
+    empty.mkdir()
+    done = subprocess.run([sys.executable, "-m", "derivations", "build", str(MOVING), "--out",
+                           str(tmp_path / "out"), "--edition", "en,zh"], cwd=ROOT,
+                          capture_output=True, text=True,
+                          env={**__import__("os").environ, "REPORT_CJK_FONT_DIR": str(empty)})
+    assert done.returncode == 2 and "fonts-noto-cjk" in done.stderr
+    assert "derive" not in done.stdout and not (tmp_path / "out").exists()
 
 
 # --- figures ---------------------------------------------------------------------------------
@@ -127,6 +163,17 @@ def test_worker_processes_draw_the_same_bytes(built, tmp_path):
     assert set(paths) == set(jobs) == {"arm", "qdd", "tau"}
     for job in jobs.values():
         assert job.path.read_bytes() == (here / job.path.name).read_bytes(), job.path.name
+
+
+def test_a_failed_warm_up_leaves_the_workers_drawing(tmp_path, monkeypatch):
+    monkeypatch.setitem(drawing.KINDS, "bars", ("figures", "no_such_function"))  # forked as is
+    executor = drawing.pool(4)
+    try:
+        job = drawing.Job("placeholder", ("no values",), tmp_path / "ok.svg")
+        drawing.Drawing({"ok": job}, executor).wait()
+    finally:
+        executor.shutdown()
+    assert (tmp_path / "ok.svg").stat().st_size > 0
 
 
 def test_a_failing_figure_is_reported_by_wait(tmp_path):
