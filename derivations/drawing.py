@@ -46,13 +46,17 @@ def draw(job: Job) -> Path:
 
 def warm_up() -> None:
     """A worker's initializer: import the drawing modules and draw one small figure, which
-    loads the fonts and builds matplotlib's mathtext parser, while the build derives."""
+    loads the fonts and builds matplotlib's mathtext parser, while the build derives. Only a
+    head start: if it fails, the worker carries on, and the figure that fails says why."""
     import tempfile
-    for module in sorted({m for m, _ in KINDS.values()}):
-        importlib.import_module(f"{__package__}.{module}")
-    with tempfile.TemporaryDirectory(prefix="figures-warm-up-") as tmp:
-        draw(Job("bars", (["q̈1"], {"warm-up": [1.0]}), Path(tmp) / "warm-up.svg",
-                 {"ylabel": "q̈ (rad/s²)"}))
+    try:
+        for module in sorted({m for m, _ in KINDS.values()}):
+            importlib.import_module(f"{__package__}.{module}")
+        with tempfile.TemporaryDirectory(prefix="figures-warm-up-") as tmp:
+            draw(Job("bars", (["q̈1"], {"warm-up": [1.0]}), Path(tmp) / "warm-up.svg",
+                     {"ylabel": "q̈ (rad/s²)"}))
+    except Exception:  # noqa: BLE001 - see the docstring
+        pass
 
 
 def pool(figures: int = 2) -> ProcessPoolExecutor | None:
