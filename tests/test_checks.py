@@ -94,8 +94,8 @@ def test_homework_and_random_arms_pass_within_the_time_budget(homework):
     assert random["jacobian_fd"]["cases"] == 200
     assert random["kkt_residual"]["cases"] == random["scipy_minimize"]["cases"] == 800  # 4 costs
     assert random["jacobian_fd"]["step"] == pytest.approx(6.06e-6, rel=1e-3)
-    # the derivation of the generic models is shared across calls; on 2 cores the whole run
-    # takes ~3–4.5 s (most of it model.derive of the six-link model)
+    # the generic models are derived and lambdified once per process; the whole run takes
+    # ~1 s here (lambdify about half of it)
     assert elapsed < 15
 
 

@@ -108,32 +108,12 @@ def generic_model(n: int) -> NumericModel:
     return _GENERIC[n]
 
 
-def preload_generic(counts: Sequence[int], workers: int = 1) -> None:
-    """Derive the generic models for these link counts (the largest in a forked worker process
-    while this one derives the others, when `workers` > 1), and lambdify them here.
+def preload_generic(counts: Sequence[int]) -> None:
+    """Derive and lambdify the generic models for these link counts, once per process.
 
     Deriving without the display forms takes ~0.1 s for two to six links together; lambdifying
-    them with common subexpressions ~0.3 s, about half of the random checks' time.
+    them with common subexpressions ~0.3 s, about half of the random checks' time. (Deriving the
+    largest in a forked process saved nothing once the display forms were skipped.)
     """
-    todo = sorted((n for n in set(counts) if n not in _GENERIC), reverse=True)
-    remote, local = todo[:max(workers - 1, 0)], todo[max(workers - 1, 0):]
-    if not remote or not local:
-        remote, local = [], todo
-    futures = {}
-    pool = None
-    if remote:
-        try:
-            import multiprocessing  # noqa: PLC0415
-            from concurrent.futures import ProcessPoolExecutor  # noqa: PLC0415
-            pool = ProcessPoolExecutor(len(remote), mp_context=multiprocessing.get_context("fork"))
-            futures = {n: pool.submit(derive_generic, n) for n in remote}
-        except (OSError, ValueError):  # no fork on this platform: derive everything here
-            local = todo
-    try:
-        for n in local:
-            generic_model(n)
-        for n, future in futures.items():
-            _GENERIC[n] = NumericModel(future.result(), generic_robot(n).parameters)
-    finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
+    for n in sorted(set(counts)):
+        generic_model(n)

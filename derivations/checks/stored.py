@@ -52,13 +52,13 @@ def _valid(entry: object, names: set[str]) -> bool:
     return entry["name"] in names and entry["scope"] == "random"
 
 
-def load(cache_key: str, names: set[str], directory: Path | None = None) -> list[dict] | None:
+def load(cache_key: str, names: set[str], directory: Path) -> list[dict] | None:
     """The results stored under `cache_key`, or None (missing, unreadable, or not check dicts
     of the checks in `names`)."""
     if os.environ.get(ENV_BYPASS, "") not in ("", "0"):
         return None
     try:
-        entries = json.loads((Path(directory or DIRECTORY) / f"{cache_key}.json")
+        entries = json.loads((Path(directory) / f"{cache_key}.json")
                              .read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
@@ -67,11 +67,11 @@ def load(cache_key: str, names: set[str], directory: Path | None = None) -> list
     return entries
 
 
-def store(cache_key: str, entries: list[dict], directory: Path | None = None) -> None:
+def store(cache_key: str, entries: list[dict], directory: Path) -> None:
     if os.environ.get(ENV_BYPASS, "") not in ("", "0"):
         return
     try:
-        write_atomic(Path(directory or DIRECTORY) / f"{cache_key}.json",
+        write_atomic(Path(directory) / f"{cache_key}.json",
                      json.dumps(entries, indent=1, ensure_ascii=False) + "\n")
     except OSError:
         pass  # a read-only folder: just not kept

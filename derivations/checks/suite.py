@@ -24,7 +24,6 @@ method's own error and three below that smallest injected error.
 from __future__ import annotations
 
 import functools
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -410,7 +409,7 @@ def _fmt(v) -> str:
 def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
                model: Model | None = None, random_cases: int = 200, seed: int = 0,
                sampled_states: int = 16, minimise_cases: int | None = None,
-               workers: int | None = None, stored: Path | None = None) -> list[dict]:
+               stored: Path | None = None) -> list[dict]:
     """Every check for the assignment and for `random_cases` random arms; one dict per check.
 
     robot, values: the assignment's arm and the values of its parameters (exact or float);
@@ -419,8 +418,7 @@ def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
     The model checks of scope "assignment" run at the assignment's state and at
     `sampled_states` further seeded states of the same arm (q̇ ≠ 0, so that C and J̇q̇ are
     exercised even when the assignment is at rest). `minimise_cases` bounds how many random
-    cases per cost the SLSQP check runs (one scipy call each, ~0.5 ms; None: all). `workers`
-    processes derive the random arms' generic models (default: up to 2 of the machine's cores).
+    cases per cost the SLSQP check runs (one scipy call each, ~0.5 ms; None: all).
     The random arms are drawn from the seed alone, independently of the assignment's samples;
     `stored`: a folder where their results are kept and read back (checks.stored), since
     every assignment's build computes the same ones.
@@ -438,7 +436,7 @@ def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
     if random is None:
         random_collector = Collector()
         _random_checks(random_collector, np.random.default_rng(random_seed), random_cases,
-                       minimise_cases, workers or min(2, os.cpu_count() or 1))
+                       minimise_cases)
         random = random_collector.results()
         if stored:
             _stored.store(cache_key, random, stored)
@@ -492,9 +490,9 @@ def solution_errors(cost: NumericCost, arm: Arm, q, qd, qdd, tau, value) -> dict
             "solution_value": compare(value, mine, floor)}
 
 
-def _random_checks(collector, rng, random_cases, minimise_cases, workers):
+def _random_checks(collector, rng, random_cases, minimise_cases):
     links = rng.integers(RANDOM_LINKS[0], RANDOM_LINKS[1] + 1, random_cases)
-    preload_generic(sorted(set(links.tolist())), workers)
+    preload_generic(links.tolist())
     index = np.arange(random_cases)
     per_count = {n: index[links == n] for n in sorted(set(links.tolist()))}
     share = (random_cases if minimise_cases is None  # SLSQP cases per cost and link count
