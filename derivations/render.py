@@ -32,27 +32,54 @@ def latex_filter(value: Any) -> str:
     return value if isinstance(value, str) else to_latex(value)
 
 
-MAX_BUILT = 1_000_000  # characters or items a template may build with one `*`
-MAX_EXPONENT = 1_000   # of an integer power above 1 in magnitude
+MAX_BUILT = 1_000_000  # characters or items one `*` or `+` may build
+MAX_BITS = 100_000     # of an integer one `**` or `*` may build
 
 
 class Sandbox(SandboxedEnvironment):
-    """jinja2's sandbox, with `*` and `**` bounded: a template cannot exhaust the memory or the
-    time of a build with `'a' * 10**9` or `9**9**9` (jinja2 bounds range() itself)."""
+    """jinja2's sandbox, with `*`, `**` and `+` bounded by the size of what they build: one
+    expression cannot exhaust a build's memory or time (`'a' * 10**9`, `(9**1000)**1000`).
+    jinja2 bounds range() itself. A loop that doubles a string with `~` is not caught: the
+    sandbox keeps templates from the system, it does not make them cheap."""
 
-    intercepted_binops = frozenset({"*", "**"})
+    intercepted_binops = frozenset({"*", "**", "+"})
 
     def call_binop(self, context, operator: str, left: Any, right: Any) -> Any:
-        if operator == "**" and isinstance(right, int) and right > MAX_EXPONENT \
-                and isinstance(left, (int, float)) and abs(left) > 1:
-            raise SecurityError(f"{left!r} ** {right!r}: an exponent above {MAX_EXPONENT}")
-        if operator == "*":
-            for items, count in ((left, right), (right, left)):
-                if isinstance(items, (str, list, tuple)) and isinstance(count, int) \
-                        and len(items) * count > MAX_BUILT:
-                    raise SecurityError(f"a {type(items).__name__} of {len(items)} times "
-                                        f"{count}: more than {MAX_BUILT:,} in one product")
+        if _built(operator, left, right) > (MAX_BITS if _integers(left, right) else MAX_BUILT):
+            raise SecurityError(f"{_short(left)} {operator} {_short(right)} builds more than a "
+                                f"template may (at most {MAX_BUILT:,} characters or items, or "
+                                f"integers of {MAX_BITS:,} bits)")
         return super().call_binop(context, operator, left, right)
+
+
+def _integers(*values: Any) -> bool:
+    return all(isinstance(v, int) and not isinstance(v, bool) for v in values)
+
+
+def _built(operator: str, left: Any, right: Any) -> int:
+    """The size of what `left operator right` would build: items of a sequence, bits of an
+    integer (0 for anything small or unknown)."""
+    sized = (str, list, tuple)
+    if operator == "+" and isinstance(left, sized) and isinstance(right, sized):
+        return len(left) + len(right)
+    if operator == "*":
+        for items, count in ((left, right), (right, left)):
+            if isinstance(items, sized) and isinstance(count, int):
+                return len(items) * count
+        if _integers(left, right):
+            return left.bit_length() + right.bit_length()
+    if operator == "**" and _integers(left, right) and right > 0 and abs(left) > 1:
+        return left.bit_length() * right
+    return 0
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    if len(text) <= 40:
+        return text
+    if isinstance(value, int):
+        return f"<an integer of {value.bit_length()} bits>"
+    return f"<a {type(value).__name__} of length {len(value)}>"
 
 
 def environment(name: str, edition: str, root: Path = TEMPLATES) -> SandboxedEnvironment:
