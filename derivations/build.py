@@ -82,7 +82,6 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
     figures(data, series), if given, is called as soon as what the figures show is known (the
     results without the checks and claims, and the motion's series), so that they can be drawn
     while the checks run."""
-    from .checks import stored
     from .derive import derivation
     from .results import dumps, extend, to_json
     from .solutions import NEAR_SINGULAR, condition_number
@@ -109,7 +108,7 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
         figures(json.loads(dumps(data)), None if series is None else json.loads(json.dumps(series)))
     checks = None
     if random_cases >= 0:
-        from .checks import require_passed, run_checks
+        from .checks import require_passed, run_checks, stored  # scipy: only when checking
         start = time.perf_counter()
         values = {s: a.values.get(s, 1) for s in a.symbols.values()}
         checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
