@@ -79,11 +79,11 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
             log=print) -> Path:
     """Derive, simulate the motion, check, judge the claims; write out/results.json.
 
-    figures(data, series), if given, is called as soon as what the figures show is known (the
-    results without the checks and claims, and the motion's series), so that they can be drawn
-    while the checks run."""
+    figures(data, series), if given, is called as soon as what the figures show is known
+    (results.figure_data, and the motion's series), so that they are drawn while results.json
+    is formatted and the checks run."""
     from .derive import derivation
-    from .results import dumps, extend, to_json
+    from .results import dumps, extend, figure_data, to_json
     from .solutions import NEAR_SINGULAR, condition_number
     from .version import code_version
 
@@ -103,9 +103,10 @@ def results(assignment: Path | Assignment, out: Path, *, random_cases: int = 200
         motion, series = report_data(a, d.model)
         log(f"motion  {time.perf_counter() - start:6.2f} s  {len(motion['summary'])} costs "
             f"simulated")
+    if figures is not None:  # as report.build will read them back from the files
+        figures(json.loads(json.dumps(figure_data(d))),
+                None if series is None else json.loads(json.dumps(series)))
     data = to_json(d, code_version=code_version())
-    if figures is not None:
-        figures(json.loads(dumps(data)), None if series is None else json.loads(json.dumps(series)))
     checks = None
     if random_cases >= 0:
         from .checks import require_passed, run_checks, stored  # scipy: only when checking

@@ -68,6 +68,24 @@ def geometry(d: Derivation) -> dict[str, Any] | None:
     return {"joints": joints, "coms": coms}
 
 
+def figure_data(d: Derivation) -> dict[str, Any]:
+    """The part of to_json(d) the figures show, values only (no LaTeX, which is most of
+    to_json's time): a build starts drawing from it before the rest is formatted."""
+    a, values = d.assignment, d.values
+
+    def numbers(m: sp.Matrix) -> list[dict[str, float | None]]:
+        return [{"value": value(e, values)} for e in m]
+    return {
+        "parameters": {name: value(p.value, {}) if p.value is not None else None
+                       for name, p in a.parameters.items()},
+        "robot": {"dof": a.robot.dof, "gravity": numbers(sp.Matrix(a.robot.gravity))},
+        "geometry": geometry(d),
+        "state": {"pdd": numbers(sp.Matrix(a.pdd))},
+        "solutions": {cid: {"qdd": numbers(s.qdd), "tau": numbers(s.tau)}
+                      for cid, s in d.solutions.items()},
+    }
+
+
 def norms(s: Solution, values: dict) -> dict[str, float | None]:
     qdd = [value(e, values) for e in s.qdd]
     tau = [value(e, values) for e in s.tau]

@@ -304,3 +304,15 @@ def test_random_arms_do_not_depend_on_the_assignment(homework_case):
     random = [r for r in checks_of(homework_case) if r["scope"] == "random"]
     assert random == [r for r in other if r["scope"] == "random"]
     assert np.isfinite([r["max_rel_error"] for r in random]).all()
+
+
+def test_the_figures_drawn_early_are_the_ones_the_report_shows(built, tmp_path):
+    """figure_data holds exactly what figure_jobs reads from results.json."""
+    from derivations.assignment import load
+    from derivations.derive import derivation
+    from derivations.results import dumps, figure_data, to_json
+    d = derivation(load(MOVING))
+    early = json.loads(json.dumps(figure_data(d)))
+    full = json.loads(dumps(to_json(d)))
+    assert report.figure_key(report.figure_jobs(early, tmp_path)) == \
+        report.figure_key(report.figure_jobs(full, tmp_path))
