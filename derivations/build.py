@@ -20,6 +20,7 @@ from importlib import metadata
 from pathlib import Path
 
 from .assignment import Assignment, load
+from .cache import hash_sources
 from .errors import InputError
 from .files import folder_lock, remove_stale, write_atomic
 
@@ -50,8 +51,7 @@ def inputs_digest(assignment: Path, *, claims: Path | None, random_cases: int,
     part("options", json.dumps({"random_cases": random_cases, "no_motion": no_motion}).encode())
     part("versions", json.dumps([sys.version] + [metadata.version(lib) for lib in LIBRARIES])
          .encode())
-    for source in sorted(PACKAGE.rglob("*.py")):
-        part(str(source.relative_to(PACKAGE)), source.read_bytes())
+    hash_sources(digest, PACKAGE, sorted(p.relative_to(PACKAGE) for p in PACKAGE.rglob("*.py")))
     return digest.hexdigest()
 
 

@@ -32,7 +32,8 @@ from . import model as _model
 from .assignment import Robot
 from .files import write_atomic
 
-ROOT = Path(__file__).resolve().parent.parent
+PACKAGE = Path(__file__).resolve().parent
+ROOT = PACKAGE.parent
 DIRECTORY = ROOT / ".cache" / "derivations"
 # The code a model depends on; cache.py is in it because it defines the stored format.
 CODE = ("model.py", "kinematics.py", "dynamics.py", "trig.py", "assignment.py", "cache.py")
@@ -45,6 +46,18 @@ class CacheError(ValueError):
     """A cache file that cannot be read back: it is re-derived, never trusted."""
 
 
+def bypassed() -> bool:
+    """Whether DERIVATIONS_NO_CACHE asks that no cache be read or written."""
+    return os.environ.get(ENV_BYPASS, "") not in ("", "0")
+
+
+def hash_sources(digest, package: Path, names) -> None:
+    """Feed the source files `names` (paths from the `package` folder), each with its name,
+    into `digest`: the part of a key that changes with the code."""
+    for name in names:
+        digest.update(str(name).encode() + b"\0" + (package / name).read_bytes() + b"\0")
+
+
 # --- the key ----------------------------------------------------------------------------------
 
 @cache
@@ -52,9 +65,7 @@ def code_version() -> str:
     """sha256 of the sources the model is derived by (and of sympy's version, whose printing and
     canonical forms the stored expressions depend on)."""
     digest = hashlib.sha256(f"sympy {sp.__version__}\nformat {FORMAT}\n".encode())
-    here = Path(__file__).resolve().parent
-    for name in CODE:
-        digest.update(name.encode() + b"\0" + (here / name).read_bytes() + b"\0")
+    hash_sources(digest, PACKAGE, CODE)
     return digest.hexdigest()
 
 
@@ -234,7 +245,7 @@ def path(cache_key: str, directory: Path | None = None) -> Path:
 
 def model(robot: Robot, *, directory: Path | None = None) -> _model.Model:
     """`derive(robot)`, from the cache when an entry for its inputs and code exists."""
-    if os.environ.get(ENV_BYPASS, "") not in ("", "0"):
+    if bypassed():
         return _model.derive(robot)
     cache_key = key(robot)
     file = path(cache_key, directory)

@@ -391,17 +391,19 @@ class _Parser:
         return x
 
     # -- grammar ------------------------------------------------------------------------------
+    INPUT = "an expression or a matrix"   # what parse() accepts, for its messages
+    OPERATORS = "+ - \\cdot \\times /"     # the binary operators expr() reads
+
     def parse(self):
-        tok = self.peek()
-        if tok.kind == "EOF":
-            raise LatexError("empty input; accepted: an expression or a matrix", 0)
+        if self.peek().kind == "EOF":
+            raise LatexError(f"empty input; accepted: {self.INPUT}", 0)
         value = self.expr()
         tok = self.peek()
         if tok.kind == "EQ":
             raise self.error("'=' is not accepted: pass one side of the equation", tok)
         if tok.kind != "EOF":
             raise self.error("unexpected text after a complete expression; accepted: an operator "
-                             "+ - \\cdot \\times / or the end of input", tok)
+                             f"{self.OPERATORS} or the end of input", tok)
         return value
 
     def expr(self):
@@ -882,6 +884,9 @@ class _MatrixParser(_Parser):
     or follows a 1x1 symbol (a product would need a group, not a bare name).
     """
 
+    INPUT = "a matrix expression"
+    OPERATORS = "+ - \\cdot"
+
     def __init__(self, text: str, shapes: Mapping[str, tuple[int, int]]):
         self.text = text
         self.symbols = shapes
@@ -928,18 +933,6 @@ class _MatrixParser(_Parser):
             return self.node("num", (), (1, 1), start, value=-a.value)
         return self.node("mul", (MatrixNode("num", value=sp.Integer(-1), text="-1"), a), a.shape,
                          start)
-
-    def parse(self) -> MatrixNode:
-        if self.peek().kind == "EOF":
-            raise LatexError("empty input; accepted: a matrix expression", 0)
-        value = self.expr()
-        tok = self.peek()
-        if tok.kind == "EQ":
-            raise self.error("'=' is not accepted: pass one side of the equation", tok)
-        if tok.kind != "EOF":
-            raise self.error("unexpected text after a complete expression; accepted: an operator "
-                             "+ - \\cdot or the end of input", tok)
-        return value
 
     def expr(self) -> MatrixNode:
         start = self.peek()

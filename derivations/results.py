@@ -68,6 +68,12 @@ def geometry(d: Derivation) -> dict[str, Any] | None:
     return {"joints": joints, "coms": coms}
 
 
+def parameter_values(a) -> dict[str, float | None]:
+    """Each parameter's value as a float, None where it has none (stays symbolic)."""
+    return {name: value(p.value, {}) if p.value is not None else None
+            for name, p in a.parameters.items()}
+
+
 def figure_data(d: Derivation) -> dict[str, Any]:
     """The part of to_json(d) the figures show, values only (no LaTeX, which is most of
     to_json's time): a build starts drawing from it before the rest is formatted."""
@@ -76,8 +82,7 @@ def figure_data(d: Derivation) -> dict[str, Any]:
     def numbers(m: sp.Matrix) -> list[dict[str, float | None]]:
         return [{"value": value(e, values)} for e in m]
     return {
-        "parameters": {name: value(p.value, {}) if p.value is not None else None
-                       for name, p in a.parameters.items()},
+        "parameters": parameter_values(a),
         "robot": {"dof": a.robot.dof, "gravity": numbers(sp.Matrix(a.robot.gravity))},
         "geometry": geometry(d),
         "state": {"pdd": numbers(sp.Matrix(a.pdd))},
@@ -119,8 +124,7 @@ def to_json(d: Derivation, *, code_version: str = "", checks: list | None = None
         "source": {"path": _portable(a.source), "sha256": a.sha256},
         "code_version": code_version,
         "description": a.description,
-        "parameters": {name: value(p.value, {}) if p.value is not None else None
-                       for name, p in a.parameters.items()},
+        "parameters": parameter_values(a),
         "parameter_info": {name: {"latex": latex(p.symbol), "exact": entry(p.value, {})
                                   if p.value is not None else None,
                                   "unit": p.unit, "description": p.description}

@@ -38,6 +38,13 @@ def edit(path, old, new, within=None):
     path.write_text(text, encoding="utf-8")
 
 
+def the_problem(out, results, where):
+    """The one problem an edit causes, which names the equation or table `where`."""
+    problems = md_problems(out, results)
+    assert len(problems) == 1 and problems[0].where.startswith(where), problems
+    return problems[0]
+
+
 def md_problems(out, results):
     """Problems about the Markdown itself (an edit also changes its sha256, which the PDF,
     HTML and .tex then no longer name: that is tested on its own below)."""
@@ -72,9 +79,8 @@ def test_a_changed_subscript_is_named(report):
     edit(md_path(out), r"g_{3} &= \frac{g l m \cos{\left(q_{1} + q_{2} + q_{3} \right)}}{2}",
          r"g_{3} &= \frac{g l m \cos{\left(q_{1} + q_{2} + q_{2} \right)}}{2}",
          within="model.general.g")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("eq:model.general.g"), problems
-    assert problems[0].message.startswith("g_{3}: expected")
+    problem = the_problem(out, results, "eq:model.general.g")
+    assert problem.message.startswith("g_{3}: expected")
 
 
 def test_a_moved_entry_index_is_named(report):
@@ -89,26 +95,23 @@ def test_a_changed_entry_of_a_matrix_at_the_state_is_named(report):
     out, results = report
     edit(md_path(out), r"\frac{13 l^{2} m}{6} & \frac{5 l^{2} m}{3}",
          r"\frac{13 l^{2} m}{6} & \frac{5 l^{2} m}{6}", within="model.at_state.M")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("eq:model.at_state.M"), problems
-    assert "entry (2, 2)" in problems[0].message
+    problem = the_problem(out, results, "eq:model.at_state.M")
+    assert "entry (2, 2)" in problem.message
 
 
 def test_a_changed_state_is_named(report):
     out, results = report
     edit(md_path(out), r"\ddot{p} = \begin{pmatrix} -1 \\ 0 \end{pmatrix}",
          r"\ddot{p} = \begin{pmatrix} 1 \\ 0 \end{pmatrix}", within="state")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("eq:state"), problems
-    assert problems[0].message.startswith(r"\ddot{p}: entry (1): expected -1")
+    problem = the_problem(out, results, "eq:state")
+    assert problem.message.startswith(r"\ddot{p}: entry (1): expected -1")
 
 
 def test_a_changed_method_formula_is_named(report):
     out, results = report
     edit(md_path(out), r"\right)^{-1} b", r"\right)^{-1} \ddot{p}", within="method.lambda")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("eq:method.lambda"), problems
-    assert "expected the formula" in problems[0].message
+    problem = the_problem(out, results, "eq:method.lambda")
+    assert "expected the formula" in problem.message
 
 
 def test_a_wrong_formula_fails_its_matrix_identity(monkeypatch):
@@ -164,9 +167,8 @@ def test_a_missing_cost_row_is_named(report):
 def test_a_changed_inline_number_is_named(report):
     out, results = report
     edit(md_path(out), r"$\lVert \tau \rVert = 34.48$", r"$\lVert \tau \rVert = 34.49$")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("line "), problems
-    assert "'joint'" in problems[0].message and "'34.48'" in problems[0].message
+    problem = the_problem(out, results, "line ")
+    assert "'joint'" in problem.message and "'34.48'" in problem.message
 
 
 def test_swapped_inline_entries_are_named(report):
@@ -207,9 +209,8 @@ def test_a_removed_id_is_named(report):
 def test_an_unknown_id_is_named(report):
     out, results = report
     edit(md_path(out), "{#eq:model.at_state.M}", "{#eq:model.at_state.Mass}")
-    problems = md_problems(out, results)
-    assert len(problems) == 1 and problems[0].where.startswith("eq:model.at_state.Mass"), problems
-    assert "no computed quantity has the id 'model.at_state.Mass'" in problems[0].message
+    problem = the_problem(out, results, "eq:model.at_state.Mass")
+    assert "no computed quantity has the id 'model.at_state.Mass'" in problem.message
 
 
 def test_a_repeated_id_is_named(report):

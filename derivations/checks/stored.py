@@ -12,16 +12,14 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from importlib import metadata
 from pathlib import Path
 
-from ..cache import ENV_BYPASS, ROOT
+from ..cache import PACKAGE, ROOT, bypassed, hash_sources
 from ..files import write_atomic
 
 DIRECTORY = ROOT / ".cache" / "checks"
 FORMAT = 1
-PACKAGE = Path(__file__).resolve().parent.parent
 # The code the random arms' results come from: the checks, and the model derivation they check.
 CODE = ("model.py", "kinematics.py", "dynamics.py", "trig.py", "assignment.py", "expressions.py",
         "errors.py")
@@ -36,9 +34,8 @@ def key(*, random_cases: int, seed: int, minimise_cases: int | None) -> str:
         "minimise_cases": minimise_cases,
         "versions": [metadata.version(lib) for lib in ("numpy", "scipy", "sympy")],
     }, sort_keys=True).encode())
-    sources = [*sorted((PACKAGE / "checks").glob("*.py")), *(PACKAGE / name for name in CODE)]
-    for path in sources:
-        digest.update(str(path.relative_to(PACKAGE)).encode() + b"\0" + path.read_bytes() + b"\0")
+    checks = sorted(p.relative_to(PACKAGE) for p in (PACKAGE / "checks").glob("*.py"))
+    hash_sources(digest, PACKAGE, [*checks, *CODE])
     return digest.hexdigest()
 
 
@@ -55,7 +52,7 @@ def _valid(entry: object, names: set[str]) -> bool:
 def load(cache_key: str, names: set[str], directory: Path) -> list[dict] | None:
     """The results stored under `cache_key`, or None (missing, unreadable, or not check dicts
     of the checks in `names`)."""
-    if os.environ.get(ENV_BYPASS, "") not in ("", "0"):
+    if bypassed():
         return None
     try:
         entries = json.loads((Path(directory) / f"{cache_key}.json")
@@ -68,7 +65,7 @@ def load(cache_key: str, names: set[str], directory: Path) -> list[dict] | None:
 
 
 def store(cache_key: str, entries: list[dict], directory: Path) -> None:
-    if os.environ.get(ENV_BYPASS, "") not in ("", "0"):
+    if bypassed():
         return
     try:
         write_atomic(Path(directory) / f"{cache_key}.json",
