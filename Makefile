@@ -98,9 +98,11 @@ TEST_PACKAGES += poppler-utils           # pdftotext, pdftoppm: reading rendered
 TEST_PACKAGES += texlive-xetex texlive-latex-recommended texlive-fonts-recommended lmodern  # LaTeX
 TEST_PACKAGES += octave                  # running the generated MATLAB code (about 30 s, 260 MB)
 
-# -rs: the reason of each skipped test (a missing package or file); the 15 slowest tests named
+# -rs: the reason of each skipped test (a missing package or file); the 15 slowest tests named;
+# -n: one worker per core, each test file on one worker (its module fixtures computed once).
+TEST_WORKERS ?= auto
 test: $(STAMP) test-packages
-	$(PY) -m pytest -rs --durations=15
+	$(PY) -m pytest -rs --durations=15 -n $(TEST_WORKERS) --dist loadfile
 
 # As root with apt-get: install the missing ones, quietly, in one call; else say what is missing.
 .PHONY: test-packages

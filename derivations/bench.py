@@ -415,15 +415,19 @@ def bench_sizes(settings: Settings) -> list[Row]:
         a = load(SIX_LINK)
         lengths = [p.symbol for name, p in a.parameters.items() if name.startswith("l")]
         masses = [p.symbol for name, p in a.parameters.items() if name.startswith("m")]
-        reference, _ = best_of(form_lagrange(len(lengths), lengths, masses,
-                                             a.parameters["g"].symbol), settings, repeats=1)
-        ratio = reference / t_six
-        rows.append(Row("`results` (defaults: checks, store filled)", "six_link: 6 links, "
-                        "13 parameters, π/6, π/4, π/3", t_six, target="≥ 20 × faster than "
-                        "LagrangesMethod", met=ratio >= 20,
-                        note=f"{ratio:.3g} × faster; " + _stages(stdout)))
-        rows.append(Row("LagrangesMethod.form_lagranges_equations", "the same chain, l1..l6, "
-                        "m1..m6, g", reference))
+        case = "six_link: 6 links, 13 parameters, π/6, π/4, π/3"
+        if len(lengths) in settings.lagrange:
+            reference, _ = best_of(form_lagrange(len(lengths), lengths, masses,
+                                                 a.parameters["g"].symbol), settings, repeats=1)
+            ratio = reference / t_six
+            rows.append(Row("`results` (defaults: checks, store filled)", case, t_six,
+                            target="≥ 20 × faster than LagrangesMethod", met=ratio >= 20,
+                            note=f"{ratio:.3g} × faster; " + _stages(stdout)))
+            rows.append(Row("LagrangesMethod.form_lagranges_equations", "the same chain, "
+                            "l1..l6, m1..m6, g", reference))
+        else:  # the settings' LagrangesMethod sizes stop short of the chain: no reference
+            rows.append(Row("`results` (defaults: checks, store filled)", case, t_six,
+                            note=_stages(stdout)))
         path = Path(tmp) / "ten.yaml"
         path.write_text(ten_link_yaml(10))
         start = time.perf_counter()

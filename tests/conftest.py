@@ -218,11 +218,3 @@ def homework_report(builds):
     """The homework built end to end, every format, in English, with a small random sample:
     `make report` but for the sample's size."""
     return builds(HOMEWORK, random_cases=20)
-
-
-@pytest.fixture(scope="session")
-def built_report(builds):
-    """built_report(name) -> the report folder of tests/fixtures/<name>.yaml, built once per
-    run, in English, PDF and HTML, without the random arms' checks."""
-    return lambda name: builds(ROOT / "tests" / "fixtures" / f"{name}.yaml", random_cases=-1,
-                               formats=("pdf", "html"))

@@ -126,7 +126,8 @@ def stranded_captions(all_words: list[Word]) -> list[str]:
     problems = []
     for page in sorted({w.page for w in all_words}):
         page_words = [w for w in all_words if w.page == page]
-        body = [w for w in page_words if w not in _footer(page_words)]
+        footer = _footer(page_words)
+        body = [w for w in page_words if w not in footer]
         lines: dict[int, list[Word]] = {}
         for w in body:
             lines.setdefault(w.line, []).append(w)

@@ -27,9 +27,8 @@ from tests.layout_checks import (check_markdown, check_pdf, figures_without_capt
 CHROMIUM = os.environ.get("REPORT_CHROMIUM", "/usr/bin/chromium")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--no-first-run"]
-# Fixtures with a parameter per link (4 links) and with six links at a pose of mixed angles.
-FIXTURES = ("four_link_params", "six_link")
-# The committed reports, but the homework's, which `reports` builds afresh.
+# The committed reports but the homework's, which `homework_report` builds afresh. Among them
+# a four-link arm with a parameter per link and a six-link one at a pose of mixed angles.
 PUBLISHED = sorted(p.parent.name for p in (ROOT / "report").glob("*/*.md")
                    if p.name == f"{p.parent.name}.md" and p.parent.name != "homework")
 
@@ -45,39 +44,85 @@ def homework_report(builds):
                   editions=EDITIONS)
 
 
-@pytest.fixture(scope="session")
-def reports(homework_report, built_report) -> dict[str, Path]:
-    """Every freshly built report folder by name: the homework in both editions, the
-    fixtures in English."""
-    return {"homework": homework_report, **{name: built_report(name) for name in FIXTURES}}
+@pytest.fixture(scope="module")
+def published(tmp_path_factory):
+    """published(name) -> a folder with the committed Markdown of report/<name> in every
+    edition, rendered as the build renders it into PDF and HTML, once per module. (`make
+    verify` holds the committed Markdown to be what the code writes.)"""
+    done: dict[str, Path] = {}
+
+    def render(name: str) -> Path:
+        if name in done:
+            return done[name]
+        source, folder = ROOT / "report" / name, tmp_path_factory.mktemp(name)
+        (folder / "figures").mkdir()
+        for svg in (source / "figures").glob("*.svg"):
+            (folder / "figures" / svg.name).write_bytes(svg.read_bytes())
+        for edition in EDITIONS:
+            stem = name if edition == "en" else f"{name}.{edition}"
+            if not (source / f"{stem}.md").is_file():
+                continue
+            md = folder / f"{stem}.md"
+            md.write_bytes((source / f"{stem}.md").read_bytes())
+            meta = dict(title=name, assignment=name, code_version="0",
+                        build_date="2026-12-16",
+                        source_sha256=hashlib.sha256(md.read_bytes()).hexdigest())
+            publish.publish(md, folder, stem, edition=edition, metadata=meta,
+                            formats=("pdf", "html"))
+        done[name] = folder
+        return folder
+    return render
+
+
+@pytest.fixture(scope="module")
+def reports(homework_report, published) -> dict[str, Path]:
+    """Every report folder by name: the homework built afresh in both editions, the
+    published ones rendered from their Markdown."""
+    return {"homework": homework_report, **{name: published(name) for name in PUBLISHED}}
 
 
 def _outputs(folder: Path, suffix: str) -> list[Path]:
     return sorted(p for p in folder.glob(f"*{suffix}") if p.is_file())
 
 
-def test_the_built_reports_are_laid_out_within_the_text(reports):
-    problems = []
-    for name, folder in reports.items():
-        pdfs = _outputs(folder, ".pdf")
-        assert pdfs, name
-        for pdf in pdfs:
-            problems += [f"{pdf.name}: {p}" for p in check_pdf(pdf)]
-        for md in _outputs(folder, ".md"):
-            problems += [f"{md.name}: {p}" for p in check_markdown(md)]
-    assert problems == []
+def _laid_out_problems(folder: Path) -> list[str]:
+    pdfs = _outputs(folder, ".pdf")
+    assert pdfs, folder
+    problems = [f"{pdf.name}: {p}" for pdf in pdfs for p in check_pdf(pdf)]
+    return problems + [f"{md.name}: {p}" for md in _outputs(folder, ".md")
+                       for p in check_markdown(md)]
 
 
-def test_the_homework_is_checked_in_both_editions(reports):
-    assert {p.name for p in _outputs(reports["homework"], ".pdf")} == {
+def test_the_built_homework_is_laid_out_within_the_text(homework_report):
+    assert _laid_out_problems(homework_report) == []
+
+
+@pytest.mark.parametrize("name", PUBLISHED)
+def test_every_published_report_is_laid_out_within_the_text(name, published):
+    """The committed Markdown of each published report (make publish), rendered as the build
+    renders it, in every edition."""
+    assert _laid_out_problems(published(name)) == []
+
+
+def test_the_published_reports_include_four_and_six_links_with_a_parameter_per_link():
+    from derivations.spec.assignment import load
+    arms = {name: load(ROOT / "data" / f"{name}.yaml").robot for name in PUBLISHED
+            if (ROOT / "data" / f"{name}.yaml").is_file()}
+    per_link = {arm.dof for arm in arms.values()
+                if len({str(link.length) for link in arm.links}) == arm.dof > 2}
+    assert {4, 6} <= per_link
+
+
+def test_the_homework_is_checked_in_both_editions(homework_report):
+    assert {p.name for p in _outputs(homework_report, ".pdf")} == {
         "homework.pdf", *(f"homework.{e}.pdf" for e in EDITIONS if e != "en")}
 
 
-def test_the_pdf_names_the_typst_that_made_it(reports):
+def test_the_pdf_names_the_typst_that_made_it(homework_report):
     """The provenance gives the version of the compiler, the one in the PDF's Creator."""
-    pdf = reports["homework"] / "homework.pdf"
+    pdf = homework_report / "homework.pdf"
     creator = PdfReader(pdf).metadata["/Creator"]
-    md = (reports["homework"] / "homework.md").read_text(encoding="utf-8")
+    md = (homework_report / "homework.md").read_text(encoding="utf-8")
     assert creator == f"Typst {typst_version()}"
     assert f"typst {typst_version()}" in md
 
@@ -226,31 +271,6 @@ def test_a_figure_without_caption_and_a_script_size_fraction_fail():
                                        r" \end{pmatrix}", r"x = \frac{1}{2}"])
 
 
-# ----------------------------------------------------------------------------- published
-
-@pytest.mark.parametrize("name", PUBLISHED)
-def test_every_published_report_is_laid_out_within_the_text(name, tmp_path):
-    """The committed Markdown of each published report (make publish), rendered as the build
-    renders it, in every edition."""
-    folder = ROOT / "report" / name
-    problems = []
-    for md in [folder / f"{name}.md", *(folder / f"{name}.{e}.md" for e in EDITIONS if e != "en")]:
-        if not md.is_file():
-            continue
-        edition = md.name.split(".")[-2] if md.name.count(".") > 1 else "en"
-        copy = tmp_path / md.name
-        copy.write_bytes(md.read_bytes())
-        (tmp_path / "figures").mkdir(exist_ok=True)
-        for svg in (folder / "figures").glob("*.svg"):
-            (tmp_path / "figures" / svg.name).write_bytes(svg.read_bytes())
-        meta = dict(title=name, assignment=name, code_version="0", build_date="2026-12-16",
-                    source_sha256=hashlib.sha256(copy.read_bytes()).hexdigest())
-        pdf = publish.publish(copy, tmp_path, md.stem, edition=edition, metadata=meta,
-                              formats=("pdf",))["pdf"]
-        problems += [f"{md.name}: {p}" for p in check_pdf(pdf) + check_markdown(copy)]
-    assert problems == []
-
-
 # ----------------------------------------------------------------------------- the layout
 
 def terms(n: int) -> str:
@@ -353,10 +373,10 @@ def test_the_verifier_reads_a_summary_table_of_numbers_alone(homework_report, tm
     assert len(problems("\n".join(lines))) == 1
 
 
-def test_summary_tables_fit_or_show_numbers(homework_report, built_report):
+def test_summary_tables_fit_or_show_numbers(homework_report):
     md = (homework_report / "homework.md").read_text(encoding="utf-8")
     assert re.search(r"^\| A \(joint\) \| \$- \\frac", md, re.M)  # the homework: exact rows
-    six = (built_report("six_link") / "six_link.md").read_text(encoding="utf-8")
+    six = (ROOT / "report" / "six_link" / "six_link.md").read_text(encoding="utf-8")
     row = re.search(r"^\| A \(joint\) \|(.*)$", six, re.M).group(1)
     assert "frac" not in row and "sqrt" not in row     # six links: the numbers alone
 

@@ -316,9 +316,11 @@ def test_a_typst_error_is_reported_with_its_message(tmp_path):
 
 
 def test_pandoc_that_runs_too_long_is_stopped(monkeypatch, tmp_path):
-    monkeypatch.setattr(publish, "TIME_LIMIT", 0.001)
-    with pytest.raises(publish.ToolFailed, match="pandoc did not finish within 0.001 s"):
-        publish.run_pandoc(["--version"], tmp_path)
+    monkeypatch.setattr(publish, "TIME_LIMIT", 1)  # the filter never finishes: any limit does
+    (tmp_path / "loop.lua").write_text("while true do end\n")
+    (tmp_path / "in.md").write_text("text\n")
+    with pytest.raises(publish.ToolFailed, match="pandoc did not finish within 1 s on in.md"):
+        publish.run_pandoc(["--lua-filter", "loop.lua", "in.md"], tmp_path)
 
 
 def test_the_html_contents_list_the_appendices(homework_report):
