@@ -5,6 +5,7 @@ Nothing here writes the repository's `.cache/`: DERIVATIONS_CACHE points at a fo
 test run before any test starts, and the commands the tests start inherit it.
 """
 import contextlib
+import fcntl
 import hashlib
 import json
 import os
@@ -171,15 +172,16 @@ def derived():
 
 
 class Builds:
-    """`pipeline.build` in this process, once per test run for each assignment and set of
-    options: builds(assignment, **options) is the report folder. Shared: copy it to edit it.
-    A file of this project is given by its path from the project folder, as `make report`
-    does, so that the outputs are the ones the command line writes."""
+    """`pipeline.build`, once per test run for each assignment and set of options:
+    builds(assignment, **options) is the report folder. Shared: copy it to edit it. The test
+    processes of one run (pytest -n) share the folders: the first to ask builds, under a lock,
+    and the others wait for it and read. A file of this project is given by its path from the
+    project folder, as `make report` does, so that the outputs are the ones the command line
+    writes."""
 
     def __init__(self, root: Path):
         self.root = root
         self.folders: dict[tuple, Path] = {}
-        self.logs: dict[Path, list[str]] = {}
 
     def __call__(self, assignment: Path, *, random_cases: int = 0, claims: Path | None = None,
                  motion: bool = True, editions: tuple[str, ...] = ("en",),
@@ -190,15 +192,21 @@ class Builds:
         key = (assignment, random_cases, claims, motion, editions, formats or FORMATS)
         if key not in self.folders:
             name = json.dumps([str(k) for k in key])
-            folder = self.root / hashlib.sha256(name.encode()).hexdigest()[:12] / assignment.stem
-            log: list[str] = []
-            with contextlib.chdir(ROOT):
-                build(_from_root(assignment), folder,
-                      Options(random_cases=random_cases, claims=_from_root(claims),
-                              motion=motion),
-                      ReportOptions(editions=editions, formats=formats or FORMATS),
-                      log=log.append)
-            self.folders[key], self.logs[folder] = folder, log
+            place = self.root / hashlib.sha256(name.encode()).hexdigest()[:12]
+            place.mkdir(parents=True, exist_ok=True)
+            folder, built = place / assignment.stem, place / "built"
+            with open(place / "lock", "w") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+                if not built.is_file():
+                    log: list[str] = []  # the build's progress lines, kept in `built`
+                    with contextlib.chdir(ROOT):
+                        build(_from_root(assignment), folder,
+                              Options(random_cases=random_cases, claims=_from_root(claims),
+                                      motion=motion),
+                              ReportOptions(editions=editions, formats=formats or FORMATS),
+                              log=log.append)
+                    built.write_text("\n".join([name, *log]) + "\n")
+            self.folders[key] = folder
         return self.folders[key]
 
 
@@ -210,7 +218,10 @@ def _from_root(path: Path | None) -> Path | None:
 
 @pytest.fixture(scope="session")
 def builds(tmp_path_factory):
-    return Builds(tmp_path_factory.mktemp("builds"))
+    # the workers' base folders (pytest -n) are in the run's: share that one's
+    shared = os.environ.get("PYTEST_XDIST_WORKER") is not None
+    return Builds(tmp_path_factory.getbasetemp().parent / "builds" if shared
+                  else tmp_path_factory.mktemp("builds"))
 
 
 @pytest.fixture(scope="session")

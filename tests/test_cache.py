@@ -206,21 +206,25 @@ def test_a_fifo_in_place_of_an_entry_is_replaced_not_read(folder, derive_calls):
     assert entry.is_file()
 
 
-def test_the_tests_use_a_store_of_their_own(homework_report, write_yaml, tmp_path):
-    """conftest points DERIVATIONS_CACHE at a folder of this test run: what the builds store
-    goes there, also from a command the tests start, and the project's .cache/ stays as it was."""
+def test_the_tests_use_a_store_of_their_own(write_yaml, tmp_path):
+    """conftest points DERIVATIONS_CACHE at a folder of this test process: what a derivation
+    stores goes there, also from a command the tests start, and the project's .cache/ stays as
+    it was."""
     import subprocess
     import sys
     from tests.conftest import REPOSITORY_CACHE, REPOSITORY_CACHE_AT_START, STORE, _snapshot
     assert store.directory() == STORE and not STORE.is_relative_to(ROOT)
-    assert list((STORE / "models").glob("*.json")) and list((STORE / "checks").glob("*.json"))
-    # an arm of its own (no other test derives it), so the command has a model to store
-    text = (ROOT / "data" / "two_link.yaml").read_text().replace(
-        "- {length: l1, mass: m1}", "- {length: l1, mass: m2, com: l1/3}")
+    # arms of their own (no other test derives them), so that each has a model to store
+    two_link = (ROOT / "data" / "two_link.yaml").read_text()
     before = _snapshot(STORE)
+    derivation(load(write_yaml(two_link.replace("- {length: l1, mass: m1}",
+                                                "- {length: l1, mass: m2, com: l1/4}"))))
+    assert [p.split("/")[0] for p in set(_snapshot(STORE)) - set(before)] == ["models"]
+    before = _snapshot(STORE)
+    text = two_link.replace("- {length: l1, mass: m1}", "- {length: l1, mass: m2, com: l1/3}")
     done = subprocess.run([sys.executable, "-m", "derivations", "results", str(write_yaml(text)),
                            "--out", str(tmp_path / "out"), "--random-cases", "-1",
                            "--no-motion"], cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert len(set(_snapshot(STORE)) - set(before)) == 1  # that arm's model
+    assert [p.split("/")[0] for p in set(_snapshot(STORE)) - set(before)] == ["models"]
     assert _snapshot(REPOSITORY_CACHE) == REPOSITORY_CACHE_AT_START
