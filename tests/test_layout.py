@@ -35,15 +35,6 @@ PUBLISHED = sorted(p.parent.name for p in (ROOT / "report").glob("*/*.md")
 
 # ----------------------------------------------------------------------------- the reports
 
-@pytest.fixture(scope="session")
-def homework_report(builds):
-    """The homework as `make report` builds it, its claims judged, in both editions (a small
-    random sample of arms for the checks)."""
-    home = ROOT / "data" / "homework.yaml"
-    return builds(home, random_cases=20, claims=home.with_name("homework_claims.yaml"),
-                  editions=EDITIONS)
-
-
 @pytest.fixture(scope="module")
 def published(tmp_path_factory):
     """published(name) -> a folder with the committed Markdown of report/<name> in every

@@ -5,14 +5,12 @@ import re
 import shutil
 from pathlib import Path
 
-import pytest
 from pypdf import PdfReader
 
 from derivations import cli
 from derivations.notation import number
-from derivations.pipeline import ReportOptions, report_only
 from derivations.report import publish
-from tests.conftest import CLAIMS, HOMEWORK, requires
+from tests.conftest import requires
 
 # The zh PDF needs the CJK fonts; the zh Markdown and LaTeX alone do not.
 needs_cjk = requires("fonts-noto-cjk")
@@ -35,33 +33,24 @@ def equation_ids(markdown: str) -> set[str]:
     return set(re.findall(r"\$\$\]\{#eq:([^}\s]+)\}", markdown))
 
 
-@pytest.fixture(scope="module")
-def zh_report(homework_report, tmp_path_factory):
-    """The zh edition built beside the en one, in a copy of the session's homework report."""
-    out = tmp_path_factory.mktemp("zh") / "homework"
-    shutil.copytree(homework_report, out)
-    report_only(out / "results.json", out, ReportOptions(editions=("zh",)), log=lambda _: None)
-    return out
-
-
 @needs_cjk
-def test_zh_outputs_exist(zh_report):
+def test_zh_outputs_exist(homework_report):
     for name in ("homework.zh.md", "homework.zh.pdf", "homework.zh.html", "homework.zh.tex"):
-        assert (zh_report / name).stat().st_size > 1000, name
-    assert (zh_report / "homework.pdf").is_file()  # the en edition is still there
+        assert (homework_report / name).stat().st_size > 1000, name
+    assert (homework_report / "homework.pdf").is_file()  # the en edition is still there
 
 
 @needs_cjk
-def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(zh_report):
-    reader = PdfReader(zh_report / "homework.zh.pdf")
+def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(homework_report):
+    reader = PdfReader(homework_report / "homework.zh.pdf")
     fonts = {str(f.get_object()["/BaseFont"]) for page in reader.pages
              for f in (page["/Resources"].get("/Font") or {}).values()}
     assert any("NotoSerifCJK" in f for f in fonts), fonts
-    text = pdf_text(zh_report / "homework.zh.pdf")
+    text = pdf_text(homework_report / "homework.zh.pdf")
     for heading in HEADINGS:
         assert heading in text, heading
     assert "各代价函数下的关节加速度" in text and "各代价函数下的关节力矩" in text
-    results = json.loads((zh_report / "results.json").read_text())
+    results = json.loads((homework_report / "results.json").read_text())
     for cid, s in results["solutions"].items():
         for key in ("qdd", "tau"):
             for entry in s[key]:
@@ -69,9 +58,9 @@ def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(zh_report):
 
 
 @needs_cjk
-def test_zh_markdown_has_the_same_equations_as_en(zh_report):
-    en = (zh_report / "homework.md").read_text(encoding="utf-8")
-    zh = (zh_report / "homework.zh.md").read_text(encoding="utf-8")
+def test_zh_markdown_has_the_same_equations_as_en(homework_report):
+    en = (homework_report / "homework.md").read_text(encoding="utf-8")
+    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
     assert len(equation_ids(en)) > 20
     assert equation_ids(zh) == equation_ids(en)
     assert zh.count("[$$") == en.count("[$$")  # no display equation without an id
@@ -79,9 +68,9 @@ def test_zh_markdown_has_the_same_equations_as_en(zh_report):
 
 
 @needs_cjk
-def test_zh_prose_is_chinese(zh_report):
+def test_zh_prose_is_chinese(homework_report):
     """Outside math, code and the front matter, no English words are left in the zh Markdown."""
-    zh = (zh_report / "homework.zh.md").read_text(encoding="utf-8")
+    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
     body = zh.split("\n---\n", 1)[1]
     body = re.sub(r"\$\$.*?\$\$", " ", body, flags=re.S)
     body = re.sub(r"\$[^$]*\$", " ", body)
@@ -96,17 +85,10 @@ def test_zh_prose_is_chinese(zh_report):
     assert not words, sorted(words)
 
 
-@pytest.fixture(scope="module")
-def zh_with_claims(builds):
-    """The homework's zh edition with the submission's claims judged (the errata, the
-    corrections in the cost sections)."""
-    return builds(HOMEWORK, claims=CLAIMS, motion=False, editions=("zh",), formats=("tex",))
-
-
-def test_zh_errata_and_corrections_are_chinese(zh_with_claims):
+def test_zh_errata_and_corrections_are_chinese(homework_report):
     """The judge's diagnoses and the claims file's reasons, in Chinese: each wrong claim
     corrected in the corrections section, and named where its cost is worked out."""
-    zh = (zh_with_claims / "homework.zh.md").read_text(encoding="utf-8")
+    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
     corrections = zh.split("\n# 更正\n", 1)[1].split("\n# ", 1)[0]
     headings = re.findall(r"^## `([^`]+)`", corrections, flags=re.M)
     diagnoses = re.findall(r"^诊断：.*$", corrections, flags=re.M)
@@ -130,10 +112,10 @@ def prose(markdown: str) -> str:
 
 
 @needs_cjk
-def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(zh_report, tmp_path,
+def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(homework_report, tmp_path,
                                                                    monkeypatch, capsys):
     out = tmp_path / "homework"
-    shutil.copytree(zh_report, out)
+    shutil.copytree(homework_report, out)
     # Mark the previous outputs, so that rewriting one, even with the same bytes, shows.
     for p in out.rglob("*"):
         if p.is_file() and p.name != "results.json":
