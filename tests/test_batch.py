@@ -101,8 +101,8 @@ def test_a_missing_published_file_is_named(homework_report, tmp_path):
 
 
 def _digests(folder: Path) -> dict[str, str]:
-    files = [folder / f"{stem}.{suffix}" for stem in ("homework", *(f"homework.{e}" for e in EDITIONS if e != "en"))
-             for suffix in ("md", "tex", "html", "pdf")]
+    stems = ["homework", *(f"homework.{e}" for e in EDITIONS if e != "en")]
+    files = [folder / f"{stem}.{suffix}" for stem in stems for suffix in ("md", "tex", "html", "pdf")]
     files += sorted((folder / "figures").glob("*"))
     return {str(f.relative_to(folder)): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
 
