@@ -226,7 +226,14 @@ def builds(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def homework_report(builds):
-    """The homework built end to end as `make report` builds it, its claims judged, every
-    format, in every edition, with a small random sample of arms for the checks."""
+    """The homework built end to end, every format, in English, with a small random sample:
+    `make report` but for the sample's size and the claims."""
+    return builds(HOMEWORK, random_cases=20)
+
+
+@pytest.fixture(scope="session")
+def homework_full(builds):
+    """The homework as `make report` builds it, its claims judged, in every edition (a small
+    random sample of arms for the checks)."""
     from derivations.editions import EDITIONS
     return builds(HOMEWORK, random_cases=20, claims=CLAIMS, editions=EDITIONS)

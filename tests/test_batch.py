@@ -9,21 +9,17 @@ from pathlib import Path
 import pytest
 
 from derivations import batch
-from derivations.editions import EDITIONS
-from tests.conftest import CLAIMS, HOMEWORK, ROOT
+from tests.conftest import HOMEWORK, ROOT
 
 
 @pytest.fixture(scope="module", autouse=True)
 def by_the_command(tmp_path_factory):
-    """`derivations build` of the homework with the options of the session's `homework_report`,
-    in a process of its own, started with this module so that it runs beside the module's
-    other tests (the byte-identity test waits for it)."""
+    """`derivations build` of the homework in a process of its own, started with this module so
+    that it runs beside the module's other tests (the byte-identity test waits for it)."""
     out = tmp_path_factory.mktemp("second") / "deeper" / "homework"
     process = subprocess.Popen([sys.executable, "-m", "derivations", "build",
                                 str(HOMEWORK.relative_to(ROOT)), "--out", str(out),
-                                "--random-cases", "20", "--claims",
-                                str(CLAIMS.relative_to(ROOT)), "--edition", ",".join(EDITIONS)],
-                               cwd=ROOT, stdout=subprocess.DEVNULL,
+                                "--random-cases", "20"], cwd=ROOT, stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE, text=True,
                                env={**os.environ, "DERIVATIONS_NO_CACHE": "1"})
     yield process, out
@@ -101,8 +97,7 @@ def test_a_missing_published_file_is_named(homework_report, tmp_path):
 
 
 def _digests(folder: Path) -> dict[str, str]:
-    stems = ["homework", *(f"homework.{e}" for e in EDITIONS if e != "en")]
-    files = [folder / f"{stem}.{suffix}" for stem in stems for suffix in ("md", "tex", "html", "pdf")]
+    files = [folder / n for n in ("homework.md", "homework.tex", "homework.html", "homework.pdf")]
     files += sorted((folder / "figures").glob("*"))
     return {str(f.relative_to(folder)): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
 

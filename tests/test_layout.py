@@ -27,7 +27,7 @@ from tests.layout_checks import (check_markdown, check_pdf, figures_without_capt
 CHROMIUM = os.environ.get("REPORT_CHROMIUM", "/usr/bin/chromium")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--no-first-run"]
-# The committed reports but the homework's, which `homework_report` builds afresh. Among them
+# The committed reports but the homework's, which `homework_full` builds afresh. Among them
 # a four-link arm with a parameter per link and a six-link one at a pose of mixed angles.
 PUBLISHED = sorted(p.parent.name for p in (ROOT / "report").glob("*/*.md")
                    if p.name == f"{p.parent.name}.md" and p.parent.name != "homework")
@@ -66,10 +66,10 @@ def published(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def reports(homework_report, published) -> dict[str, Path]:
+def reports(homework_full, published) -> dict[str, Path]:
     """Every report folder by name: the homework built afresh in both editions, the
     published ones rendered from their Markdown."""
-    return {"homework": homework_report, **{name: published(name) for name in PUBLISHED}}
+    return {"homework": homework_full, **{name: published(name) for name in PUBLISHED}}
 
 
 def _outputs(folder: Path, suffix: str) -> list[Path]:
@@ -84,8 +84,8 @@ def _laid_out_problems(folder: Path) -> list[str]:
                        for p in check_markdown(md)]
 
 
-def test_the_built_homework_is_laid_out_within_the_text(homework_report):
-    assert _laid_out_problems(homework_report) == []
+def test_the_built_homework_is_laid_out_within_the_text(homework_full):
+    assert _laid_out_problems(homework_full) == []
 
 
 @pytest.mark.parametrize("name", PUBLISHED)
@@ -104,16 +104,16 @@ def test_the_published_reports_include_four_and_six_links_with_a_parameter_per_l
     assert {4, 6} <= per_link
 
 
-def test_the_homework_is_checked_in_both_editions(homework_report):
-    assert {p.name for p in _outputs(homework_report, ".pdf")} == {
+def test_the_homework_is_checked_in_both_editions(homework_full):
+    assert {p.name for p in _outputs(homework_full, ".pdf")} == {
         "homework.pdf", *(f"homework.{e}.pdf" for e in EDITIONS if e != "en")}
 
 
-def test_the_pdf_names_the_typst_that_made_it(homework_report):
+def test_the_pdf_names_the_typst_that_made_it(homework_full):
     """The provenance gives the version of the compiler, the one in the PDF's Creator."""
-    pdf = homework_report / "homework.pdf"
+    pdf = homework_full / "homework.pdf"
     creator = PdfReader(pdf).metadata["/Creator"]
-    md = (homework_report / "homework.md").read_text(encoding="utf-8")
+    md = (homework_full / "homework.md").read_text(encoding="utf-8")
     assert creator == f"Typst {typst_version()}"
     assert f"typst {typst_version()}" in md
 
@@ -290,9 +290,9 @@ def test_a_long_fraction_is_opened_and_undone():
     assert "".join(layout.plain(layout.display(wide)).split()) == "".join(wide.split())
 
 
-def test_the_layout_of_every_equation_of_the_homework_is_undone_by_plain(homework_report):
+def test_the_layout_of_every_equation_of_the_homework_is_undone_by_plain(homework_full):
     from tests.layout_checks import ast_blocks, display_maths
-    for md in _outputs(homework_report, ".md"):
+    for md in _outputs(homework_full, ".md"):
         for tex in display_maths(ast_blocks(md)):
             original = layout.plain(tex)
             again = layout.display(original)
@@ -320,10 +320,10 @@ def test_a_wide_symmetric_matrix_is_listed_by_its_upper_triangle():
     assert layout.display(tex, quantity=False).startswith("M(q) = \\begin{pmatrix}")
 
 
-def test_the_verifier_reads_the_layout_back(homework_report):
+def test_the_verifier_reads_the_layout_back(homework_full):
     """An entry list stands for a matrix quantity (a wrong entry in it is still found), and
     rows broken into lines are read whole."""
-    results = json.loads((homework_report / "results.json").read_text())
+    results = json.loads((homework_full / "results.json").read_text())
     checker = Checker(results)
     M = results["model"]["at_state"]["M"]["entries"]
     rows = r" \\ ".join(" & ".join(e["latex"] for e in row) for row in M)
@@ -342,11 +342,11 @@ def test_the_verifier_reads_the_layout_back(homework_report):
     assert checker.equation("model.general.M", broken) == []
 
 
-def test_the_verifier_reads_a_summary_table_of_numbers_alone(homework_report, tmp_path):
+def test_the_verifier_reads_a_summary_table_of_numbers_alone(homework_full, tmp_path):
     from derivations.notation import number
     from derivations.report.context import COST_SYMBOLS
     from derivations.report.verify import Report, check_table, collect, markdown_ast
-    results = json.loads((homework_report / "results.json").read_text())
+    results = json.loads((homework_full / "results.json").read_text())
     sols = results["solutions"]
 
     def problems(table: str) -> list:
@@ -364,8 +364,8 @@ def test_the_verifier_reads_a_summary_table_of_numbers_alone(homework_report, tm
     assert len(problems("\n".join(lines))) == 1
 
 
-def test_summary_tables_fit_or_show_numbers(homework_report):
-    md = (homework_report / "homework.md").read_text(encoding="utf-8")
+def test_summary_tables_fit_or_show_numbers(homework_full):
+    md = (homework_full / "homework.md").read_text(encoding="utf-8")
     assert re.search(r"^\| A \(joint\) \| \$- \\frac", md, re.M)  # the homework: exact rows
     six = (ROOT / "report" / "six_link" / "six_link.md").read_text(encoding="utf-8")
     row = re.search(r"^\| A \(joint\) \|(.*)$", six, re.M).group(1)

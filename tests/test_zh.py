@@ -34,23 +34,23 @@ def equation_ids(markdown: str) -> set[str]:
 
 
 @needs_cjk
-def test_zh_outputs_exist(homework_report):
+def test_zh_outputs_exist(homework_full):
     for name in ("homework.zh.md", "homework.zh.pdf", "homework.zh.html", "homework.zh.tex"):
-        assert (homework_report / name).stat().st_size > 1000, name
-    assert (homework_report / "homework.pdf").is_file()  # the en edition is still there
+        assert (homework_full / name).stat().st_size > 1000, name
+    assert (homework_full / "homework.pdf").is_file()  # the en edition is still there
 
 
 @needs_cjk
-def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(homework_report):
-    reader = PdfReader(homework_report / "homework.zh.pdf")
+def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(homework_full):
+    reader = PdfReader(homework_full / "homework.zh.pdf")
     fonts = {str(f.get_object()["/BaseFont"]) for page in reader.pages
              for f in (page["/Resources"].get("/Font") or {}).values()}
     assert any("NotoSerifCJK" in f for f in fonts), fonts
-    text = pdf_text(homework_report / "homework.zh.pdf")
+    text = pdf_text(homework_full / "homework.zh.pdf")
     for heading in HEADINGS:
         assert heading in text, heading
     assert "各代价函数下的关节加速度" in text and "各代价函数下的关节力矩" in text
-    results = json.loads((homework_report / "results.json").read_text())
+    results = json.loads((homework_full / "results.json").read_text())
     for cid, s in results["solutions"].items():
         for key in ("qdd", "tau"):
             for entry in s[key]:
@@ -58,9 +58,9 @@ def test_zh_pdf_uses_the_cjk_font_and_shows_the_values(homework_report):
 
 
 @needs_cjk
-def test_zh_markdown_has_the_same_equations_as_en(homework_report):
-    en = (homework_report / "homework.md").read_text(encoding="utf-8")
-    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
+def test_zh_markdown_has_the_same_equations_as_en(homework_full):
+    en = (homework_full / "homework.md").read_text(encoding="utf-8")
+    zh = (homework_full / "homework.zh.md").read_text(encoding="utf-8")
     assert len(equation_ids(en)) > 20
     assert equation_ids(zh) == equation_ids(en)
     assert zh.count("[$$") == en.count("[$$")  # no display equation without an id
@@ -68,9 +68,9 @@ def test_zh_markdown_has_the_same_equations_as_en(homework_report):
 
 
 @needs_cjk
-def test_zh_prose_is_chinese(homework_report):
+def test_zh_prose_is_chinese(homework_full):
     """Outside math, code and the front matter, no English words are left in the zh Markdown."""
-    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
+    zh = (homework_full / "homework.zh.md").read_text(encoding="utf-8")
     body = zh.split("\n---\n", 1)[1]
     body = re.sub(r"\$\$.*?\$\$", " ", body, flags=re.S)
     body = re.sub(r"\$[^$]*\$", " ", body)
@@ -85,10 +85,10 @@ def test_zh_prose_is_chinese(homework_report):
     assert not words, sorted(words)
 
 
-def test_zh_errata_and_corrections_are_chinese(homework_report):
+def test_zh_errata_and_corrections_are_chinese(homework_full):
     """The judge's diagnoses and the claims file's reasons, in Chinese: each wrong claim
     corrected in the corrections section, and named where its cost is worked out."""
-    zh = (homework_report / "homework.zh.md").read_text(encoding="utf-8")
+    zh = (homework_full / "homework.zh.md").read_text(encoding="utf-8")
     corrections = zh.split("\n# 更正\n", 1)[1].split("\n# ", 1)[0]
     headings = re.findall(r"^## `([^`]+)`", corrections, flags=re.M)
     diagnoses = re.findall(r"^诊断：.*$", corrections, flags=re.M)
@@ -112,10 +112,10 @@ def prose(markdown: str) -> str:
 
 
 @needs_cjk
-def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(homework_report, tmp_path,
+def test_zh_without_cjk_fonts_fails_and_keeps_the_previous_report(homework_full, tmp_path,
                                                                    monkeypatch, capsys):
     out = tmp_path / "homework"
-    shutil.copytree(homework_report, out)
+    shutil.copytree(homework_full, out)
     # Mark the previous outputs, so that rewriting one, even with the same bytes, shows.
     for p in out.rglob("*"):
         if p.is_file() and p.name != "results.json":
