@@ -28,8 +28,9 @@ REPOSITORY_CACHE = ROOT / ".cache"
 
 # The fuzz tests draw the same examples on every run, so that a CI run fails only for a change
 # in the code; HYPOTHESIS_PROFILE=explore draws new random ones on each run, to hunt for failures.
-settings.register_profile("default", derandomize=True)
-settings.register_profile("explore", derandomize=False)
+# No deadline: an example's time is a wall-clock assertion, and the machines are shared.
+settings.register_profile("default", derandomize=True, deadline=None)
+settings.register_profile("explore", derandomize=False, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 

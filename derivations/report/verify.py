@@ -326,10 +326,17 @@ class Checker:
         self.compare = Compare(self.symbols)
         self.quantities = ids(results)
         self._formula_checked: dict[str, list[str]] = {}
+        self._equations: dict[tuple[str, str], list[str]] = {}
 
     # -- display equations ---------------------------------------------------------------
     def equation(self, eid: str, tex: str) -> list[str]:
-        """What is wrong with the display equation `tex` that carries the id `eid`."""
+        """What is wrong with the display equation `tex` that carries the id `eid`. Each
+        (id, text) is judged once: the editions of a report show the same equations."""
+        if (eid, tex) not in self._equations:
+            self._equations[eid, tex] = self._equation(eid, tex)
+        return list(self._equations[eid, tex])
+
+    def _equation(self, eid: str, tex: str) -> list[str]:
         q = self.quantities.get(eid)
         if q is None:
             known = sorted(self.quantities)
