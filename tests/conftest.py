@@ -210,6 +210,11 @@ class Builds:
             self.folders[key] = folder
         return self.folders[key]
 
+    @staticmethod
+    def log(folder: Path) -> str:
+        """The progress lines of the build that wrote `folder`."""
+        return (folder.parent / "built").read_text().split("\n", 1)[1]
+
 
 def _from_root(path: Path | None) -> Path | None:
     if path is None or not Path(path).resolve().is_relative_to(ROOT):

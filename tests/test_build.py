@@ -69,16 +69,15 @@ def test_other_options_or_an_edited_assignment_derive_again(built, tmp_path):
     assert "checks" not in json.loads((target / "results.json").read_text())
 
 
-def test_both_editions_in_one_build(tmp_path):
+def test_both_editions_in_one_build(builds, homework_full):
     """The figures drawn during the checks serve both editions."""
-    log = run_build(MOVING, tmp_path, report_options=ReportOptions(editions=("en", "zh"),
-                                                                   formats=("html", "tex")))
+    log = builds.log(homework_full)
     assert "drawn while the checks ran" in log.split("render")[1]
     assert "as for the first edition" in log.split("render")[2]
-    for stem in ("homework_moving", "homework_moving.zh"):
-        assert (tmp_path / f"{stem}.html").stat().st_size > 1000
-        assert (tmp_path / f"{stem}.tex").stat().st_size > 1000
-    assert not list(tmp_path.parent.glob(f".{tmp_path.name}.build-*"))  # cleaned up
+    for stem in ("homework", "homework.zh"):
+        assert (homework_full / f"{stem}.html").stat().st_size > 1000
+        assert (homework_full / f"{stem}.tex").stat().st_size > 1000
+    assert not list(homework_full.parent.glob(f".{homework_full.name}.build-*"))  # cleaned up
 
 
 def test_the_digest_follows_every_input(tmp_path):
