@@ -99,10 +99,10 @@ TEST_PACKAGES += texlive-xetex texlive-latex-recommended texlive-fonts-recommend
 TEST_PACKAGES += octave                  # running the generated MATLAB code (about 30 s, 260 MB)
 
 # -rs: the reason of each skipped test (a missing package or file); the 15 slowest tests named;
-# -n: one worker per core, the tests grouped by module and by the build they share (conftest.py).
+# -n: one worker per core, each test file on one worker (its module fixtures computed once).
 TEST_WORKERS ?= auto
 test: $(STAMP) test-packages
-	$(PY) -m pytest -rs --durations=15 -n $(TEST_WORKERS) --dist loadgroup
+	$(PY) -m pytest -rs --durations=15 -n $(TEST_WORKERS) --dist loadfile
 
 # As root with apt-get: install the missing ones, quietly, in one call; else say what is missing.
 .PHONY: test-packages

@@ -243,22 +243,3 @@ def homework_full(builds):
     random sample of arms for the checks)."""
     from derivations.editions import EDITIONS
     return builds(HOMEWORK, random_cases=20, claims=CLAIMS, editions=EDITIONS)
-
-
-# --- the test processes (pytest -n) -------------------------------------------------------------
-# The modules that read one of the session's homework builds run in one process, so that no
-# process waits for another's build (with `--dist loadgroup`); every other module is a group of
-# its own, its module fixtures computed once.
-SHARED_BUILDS = ("homework_full", "homework_report")
-
-
-def pytest_collection_modifyitems(config, items):
-    def module(item) -> str:
-        return item.module.__name__ if getattr(item, "module", None) else item.nodeid
-    used: dict[str, set[str]] = {}
-    for item in items:  # fixturenames: every fixture a test needs, through the others too
-        used.setdefault(module(item), set()).update(getattr(item, "fixturenames", ()))
-    for item in items:
-        group = next((build for build in SHARED_BUILDS if build in used[module(item)]),
-                     module(item))
-        item.add_marker(pytest.mark.xdist_group(group))
