@@ -44,8 +44,19 @@ def _snapshot(folder: Path) -> dict[str, tuple[int, int]]:
             for p in folder.rglob("*") if p.is_file()}
 
 
+def _store() -> Path:
+    """This test process's store, made once: pytest imports this file, and the test modules
+    import it again as tests.conftest (each pytest -n worker is a process with its own)."""
+    pid, _, made = os.environ.get("DERIVATIONS_TESTS_STORE", "").partition(":")
+    if pid == str(os.getpid()) and Path(made).is_dir():
+        return Path(made)
+    store = Path(tempfile.mkdtemp(prefix="derivations-tests-store-"))
+    os.environ["DERIVATIONS_TESTS_STORE"] = f"{os.getpid()}:{store}"
+    return store
+
+
 REPOSITORY_CACHE_AT_START = _snapshot(REPOSITORY_CACHE)
-STORE = Path(tempfile.mkdtemp(prefix="derivations-tests-store-"))
+STORE = _store()
 os.environ["DERIVATIONS_CACHE"] = str(STORE)  # before any test, for the commands they run too
 
 
