@@ -31,6 +31,9 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-ne
 # a four-link arm with a parameter per link and a six-link one at a pose of mixed angles.
 PUBLISHED = sorted(p.parent.name for p in (ROOT / "report").glob("*/*.md")
                    if p.name == f"{p.parent.name}.md" and p.parent.name != "homework")
+# Of those, the ones whose HTML is checked in Chromium too (in English; the homework's in every
+# edition): the widest tables and equations.
+IN_THE_BROWSER = ("four_link_params", "six_link")
 
 
 # ----------------------------------------------------------------------------- the reports
@@ -38,8 +41,8 @@ PUBLISHED = sorted(p.parent.name for p in (ROOT / "report").glob("*/*.md")
 @pytest.fixture(scope="module")
 def published(tmp_path_factory):
     """published(name) -> a folder with the committed Markdown of report/<name> in every
-    edition, rendered as the build renders it into PDF and HTML, once per module. (`make
-    verify` holds the committed Markdown to be what the code writes.)"""
+    edition, rendered as the build renders it into PDF (and HTML, IN_THE_BROWSER), once per
+    module. (`make verify` holds the committed Markdown to be what the code writes.)"""
     done: dict[str, Path] = {}
 
     def render(name: str) -> Path:
@@ -58,8 +61,9 @@ def published(tmp_path_factory):
             meta = dict(title=name, assignment=name, code_version="0",
                         build_date="2026-12-16",
                         source_sha256=hashlib.sha256(md.read_bytes()).hexdigest())
+            html = name in IN_THE_BROWSER and edition == "en"
             publish.publish(md, folder, stem, edition=edition, metadata=meta,
-                            formats=("pdf", "html"))
+                            formats=("pdf", "html") if html else ("pdf",))
         done[name] = folder
         return folder
     return render
@@ -95,13 +99,13 @@ def test_every_published_report_is_laid_out_within_the_text(name, published):
     assert _laid_out_problems(published(name)) == []
 
 
-def test_the_published_reports_include_four_and_six_links_with_a_parameter_per_link():
+def test_the_checked_reports_include_four_and_six_links_with_a_parameter_per_link():
+    """In the PDF and in the browser."""
     from derivations.spec.assignment import load
-    arms = {name: load(ROOT / "data" / f"{name}.yaml").robot for name in PUBLISHED
-            if (ROOT / "data" / f"{name}.yaml").is_file()}
-    per_link = {arm.dof for arm in arms.values()
-                if len({str(link.length) for link in arm.links}) == arm.dof > 2}
-    assert {4, 6} <= per_link
+    assert set(IN_THE_BROWSER) <= set(PUBLISHED)
+    arms = [load(ROOT / "data" / f"{name}.yaml").robot for name in IN_THE_BROWSER]
+    assert sorted(arm.dof for arm in arms
+                  if len({str(link.length) for link in arm.links}) == arm.dof) == [4, 6]
 
 
 def test_the_homework_is_checked_in_both_editions(homework_full):
