@@ -12,6 +12,7 @@ from math import gcd
 from collections.abc import Sequence
 
 import sympy as sp
+from sympy.core.cache import cacheit
 from sympy.core.mul import _keep_coeff
 
 Key = tuple[str, int, int]  # ("cos" | "sin" | "1", a, b): the angle q_a + ... + q_b (0-based, inclusive)
@@ -63,7 +64,7 @@ class TrigSum:
         terms, coefficients = [], []
         for key in sorted(self.terms, key=_order):
             c = self.terms[key]
-            c = c if c.is_Number else sp.factor_terms(c)
+            c = c if c.is_Number else _factor_terms(c)
             if c == 0:
                 continue
             terms.append(c * _function(key, q))
@@ -71,7 +72,14 @@ class TrigSum:
         if all(c.is_Rational for c in coefficients) and len(terms) > 1:
             content = _rational_content(coefficients)  # what factor_terms would pull out, cheaply
             return _keep_coeff(content, sp.Add(*[t / content for t in terms]))
-        return sp.factor_terms(sp.Add(*terms), clear=True)
+        return _factor_terms(sp.Add(*terms), clear=True)
+
+
+@cacheit
+def _factor_terms(e: sp.Expr, clear: bool = False) -> sp.Expr:
+    """sp.factor_terms, remembered in sympy's cache: a model repeats its coefficients and sums
+    (M is symmetric, C is built from M's), and factoring them is most of deriving it."""
+    return sp.factor_terms(e, clear=clear)
 
 
 def _function(key: Key, q: Sequence[sp.Symbol]) -> sp.Expr:
