@@ -53,12 +53,12 @@ class ModelUnderTest:
                  values: dict | None = None):
         self.dof = model.dof
         self.parameters = tuple(parameters)
-        subs = dict(values or {})
+        subs = {k: sp.sympify(v) for k, v in (values or {}).items()}  # symbols to numbers
         args = list(model.q) + list(model.qd) + list(self.parameters)
         allowed = set(args)
         exprs, self._shapes = [], {}
         for name in FIELDS:
-            m = getattr(model, name).subs(subs) if subs else getattr(model, name)
+            m = getattr(model, name).xreplace(subs) if subs else getattr(model, name)
             extra = m.free_symbols - allowed
             if extra:
                 raise ValueError(f"Model.{name} still has symbols without values: "

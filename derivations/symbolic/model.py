@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.core.cache import cacheit
 
 from . import dynamics, kinematics
 from .trig import algebraic_angles
@@ -99,6 +100,7 @@ def at_state(model: Model, q, qd) -> State:
                  M=ev(model.M), C=C, g=g, h=(C * qd_m + g).applyfunc(_tidy))
 
 
+@cacheit  # M is symmetric, and C repeats entries: each is tidied once
 def _tidy(e: sp.Expr) -> sp.Expr:
     """Exact numbers at a state: a sum of radicals, parameters collected and factored (up to
     FACTORED_TERMS terms: past them, collecting takes seconds and no line shows the result)."""
