@@ -66,6 +66,34 @@ def test_factor_terms_is_sympys_on_sums_of_products(expr, clear, radical):
     assert sp.srepr(terms.factor_terms(expr, clear=clear, radical=radical)) == sp.srepr(got)
 
 
+def quotients(atoms):
+    polynomials = st.lists(st.builds(lambda c, fs: c * sp.Mul(*fs), st.integers(-6, 6).filter(bool),
+                                     st.lists(st.sampled_from(atoms), max_size=3)),
+                           min_size=1, max_size=4).map(lambda ts: sp.Add(*ts))
+    return st.builds(lambda p, q, r: sp.expand(p * q) / r, polynomials, polynomials,
+                     polynomials.filter(lambda r: r.free_symbols))
+
+
+@settings(max_examples=40)
+@given(quotients([x, y, z]), quotients([x, y, z]))
+def test_a_product_is_tidied_as_its_expansion_factored(a, b):
+    """tidy_product(a, b) factors a and b each alone (remembered) instead of the expanded
+    product: the same expression as factoring the product multiplied out, whatever the two
+    share."""
+    from derivations.symbolic.solutions import _shorter, tidy_product
+    if a.free_symbols and b.free_symbols:
+        assert tidy_product(a, b) == _shorter(sp.factor(sp.expand(a * b)))
+
+
+@settings(max_examples=20)
+@given(quotients([x, y, sp.sqrt(2)]), quotients([y, z, sp.sqrt(2), sp.sqrt(3)]))
+def test_a_product_with_radicals_is_tidied_to_its_value(a, b):
+    """With radicals, factoring over √2 held as a symbol is not multiplicative (multiplying
+    out reduces √2·√2): the form may differ from the expansion's, the value does not."""
+    from derivations.symbolic.solutions import tidy_product
+    assert sp.simplify(tidy_product(a, b) - a * b) == 0
+
+
 def test_clear_cache_empties_the_memo():
     """A benchmark's repetitions clear sympy's cache: they start without the memo too."""
     terms.factor_terms(x * y + x * z)

@@ -5,12 +5,14 @@ import sympy as sp
 
 from derivations.symbolic import steps as steps_module
 from derivations.symbolic.solutions import task_rhs
-from tests.conftest import HOMEWORK, ROOT
+from tests.conftest import HOMEWORK, ROOT, TWO_LINK
 
 
 @pytest.mark.parametrize("cost", ["joint", "absolute", "inertia", "torque"])
-def test_the_steps_compose_to_the_solution(derived, cost):
-    d = derived(HOMEWORK)
+@pytest.mark.parametrize("path", [HOMEWORK, TWO_LINK], ids=["homework", "two_link"])
+def test_the_steps_compose_to_the_solution(derived, cost, path):
+    """Numbers (the homework at its values) and closed forms in l1, l2, m1, m2 (two_link)."""
+    d = derived(path)
     s, st, state = d.solutions[cost], d.steps[cost], d.state
     assert st is not None
     zero = lambda m: m.applyfunc(lambda e: sp.simplify(e)) == sp.zeros(*m.shape)  # noqa: E731
@@ -25,7 +27,9 @@ def test_the_steps_compose_to_the_solution(derived, cost):
     assert zero(s.tau - (rows + state.h))
     assert zero(state.J * st.qdd_load)  # the load's part moves no end effector
     if cost == "torque":
-        assert not zero(st.qdd_load) and zero(st.Q - state.M.T * s.W * state.M)
+        assert zero(st.Q - state.M.T * s.W * state.M)
+        # the load moves the joints of a redundant arm; a square J leaves q̈ no choice
+        assert zero(st.qdd_load) == (state.J.rows == n)
     else:
         assert zero(st.qdd_load) and st.f == sp.zeros(n, 1)
 

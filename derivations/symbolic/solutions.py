@@ -738,6 +738,25 @@ def tidy(e: sp.Expr) -> sp.Expr:
     return _shorter(sp.factor(e.xreplace(dummies)).xreplace(back))
 
 
+def tidy_product(a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    """tidy(a·b) for a and b in display form, without expanding the product: factoring is
+    multiplicative, so a and b are factored each on its own (once: `_factored` keeps them)
+    and the irreducible factors they share cancel. A product by a number, or by a factor too
+    large to show, takes tidy's own way."""
+    if not (a.free_symbols and b.free_symbols) or any(sp.count_ops(x) > SIZE_BUDGET
+                                                      for x in (a, b)):
+        return tidy(sp.expand(a * b))
+    return _shorter(_factored(a) * _factored(b))
+
+
+@lru_cache(maxsize=4096)
+def _factored(e: sp.Expr) -> sp.Expr:
+    """sp.factor(e) with its radicals held as symbols (√2 is no variable to factor over)."""
+    dummies = {r: sp.Dummy() for r in _radicals(e)}
+    back = {d: r for r, d in dummies.items()}
+    return sp.factor(e.xreplace(dummies)).xreplace(back)
+
+
 def _shorter(e: sp.Expr) -> sp.Expr:
     """`e`, or `e` with its rational content pulled out where that is shorter: putting the
     radicals back into a factored form lets a number multiply out over a sum again

@@ -24,7 +24,7 @@ from ..spec.assignment import Assignment
 from . import fields
 from .model import State
 from .solutions import (TERM_BUDGET, Solution, _domain_matrix, _sympy, task_rhs, tidy,
-                        too_large)
+                        tidy_product, too_large)
 
 __all__ = ["Steps", "steps", "steps_all"]
 
@@ -87,9 +87,11 @@ def steps(solution: Solution, state: State, b: sp.Matrix) -> Steps | None:
     else:
         f, constant = sp.zeros(state.M.rows, 1), sp.Integer(0)
         load = sp.zeros(state.M.rows, 1)
-    terms = _products(state.M, solution.qdd, elementwise=True)
+    terms = sp.Matrix(state.M.rows, state.M.cols,
+                      lambda i, j: tidy_product(state.M[i, j], solution.qdd[j]))
     return Steps(Q=Q, f=f, constant=constant, Q_inv=Q_inv, JQJ=JQJ, JQJ_inv=JQJ_inv,
-                 rhs=_products(JQJ, solution.lam), qdd_load=load, tau_terms=terms)
+                 rhs=_products(JQJ, solution.lam) if torque else _products(sp.eye(b.rows), b),
+                 qdd_load=load, tau_terms=terms)
 
 
 def steps_all(assignment: Assignment, state: State, solutions: dict[str, Solution]
@@ -160,9 +162,7 @@ class _Fraction:
         return _sympy(DomainMatrix(entries, self.P.shape, K))
 
 
-def _products(A: sp.Matrix, x: sp.Matrix, elementwise: bool = False) -> sp.Matrix:
-    """A x (or the terms A_ij x_j, with `elementwise`), each entry expanded and tidied."""
-    if elementwise:
-        return sp.Matrix(A.rows, A.cols, lambda i, j: tidy(sp.expand(A[i, j] * x[j])))
+def _products(A: sp.Matrix, x: sp.Matrix) -> sp.Matrix:
+    """A x, each entry expanded and tidied."""
     return sp.Matrix([tidy(sp.expand(sum(A[i, j] * x[j] for j in range(A.cols))))
                       for i in range(A.rows)])
