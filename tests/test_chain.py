@@ -3,15 +3,20 @@ links' Jacobians and energies) against the numeric Newton–Euler written on its
 (checks.chain_newton_euler, homogeneous transforms), on random arms of revolute and prismatic
 joints in both conventions; and a planar arm written as a table against the planar model."""
 import random
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 import sympy as sp
 
 from derivations.checks import chain_newton_euler as ne
-from derivations.spec.assignment import Link, Robot
+from derivations.errors import InputError
+from derivations.spec.assignment import Link, Robot, load
 from derivations.spec.chain import Chain, Joint, rod
 from derivations.symbolic import chain, model as planar
+from derivations.symbolic.derivation import derivation
+from tests.conftest import HANG, ROOT
 
 ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi / 3, sp.pi / 7]
 
@@ -100,3 +105,82 @@ def test_a_planar_arm_as_a_table_has_the_planar_model(convention):
         difference = getattr(spatial, name)[:2, :] - getattr(flat, name)
         assert difference.applyfunc(sp.trigsimp) == sp.zeros(*difference.shape), name
         assert getattr(spatial, name)[2, :] == sp.zeros(1, getattr(spatial, name).cols)
+
+
+# --- an assignment's DH table -----------------------------------------------------------------
+
+SPATIAL = ROOT / "tests" / "fixtures" / "spatial_four.yaml"
+
+
+def test_an_assignment_reads_a_dh_table_and_its_shorthands():
+    a = load(SPATIAL, tables=True)
+    arm = a.robot
+    assert arm.convention == "modified" and arm.dof == 4
+    assert [j.type for j in arm.joints] == ["revolute", "revolute", "prismatic", "revolute"]
+    third = arm.joints[2]
+    assert (third.a, third.alpha, third.theta) == (sp.Rational(1, 2), -sp.pi / 2, sp.pi / 2)
+    assert arm.joints[0].inertia == sp.diag(2 * sp.Rational(1, 4) / 12, 2 * sp.Rational(1, 4) / 12,
+                                            0)  # a rod along z: m l²/12 about x and y
+    assert third.inertia == sp.diag(sp.Rational(1, 12) * (sp.Rational(1, 100) + sp.Rational(1, 16)),
+                                    sp.Rational(1, 12) * (sp.Rational(1, 100) + sp.Rational(1, 16)),
+                                    sp.Rational(1, 12) * (sp.Rational(2, 100)))
+    assert arm.tool == (sp.Rational(1, 4), 0, 0)
+    assert a.pdd == (sp.Rational(1, 2), 0, -1) and len(a.costs) == 3  # joint, inertia, torque
+    g = a.parameters["g"].symbol
+    assert arm.gravity == (0, 0, -g)
+
+
+def test_commands_say_a_dh_table_is_not_reported_yet(tmp_path):
+    """Every command loads without `tables`: one clear message, exit 2, nothing written."""
+    run = subprocess.run([sys.executable, "-m", "derivations", "results", str(SPATIAL), "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True, cwd=ROOT,
+                         timeout=HANG)
+    assert run.returncode == 2
+    assert "robot.dh: an arm given as a DH table" in run.stderr and "not built yet" in run.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("edit, key, words", [
+    (("dh: modified", "dh: craig"), "robot.dh", "unknown convention 'craig'"),
+    (("type: prismatic", "type: spherical"), "robot.joints[2].type", "unknown joint type"),
+    (("mass: 3/2", "mass: -3/2"), "robot.joints[1].mass", "mass must be positive"),
+    (("[0, 1/50, 1/200]", "[0, 1/50, 1/100]"), "robot.joints[3].inertia", "not symmetric"),
+    (("axis: z}", "axis: w}"), "robot.joints[0].inertia.axis", "unknown axis"),
+    (("box: [1/10, 1/10, 1/4]", "box: [1/10, 0, 1/4]"), "robot.joints[2].inertia.box[1]",
+     "a side must be positive"),
+    (("pdd: [1/2, 0, -1]", "pdd: [1/2, 0]"), "task.pdd", "expected 3 components"),
+    (("  pdd: [1/2, 0, -1]", "  pdd: [1/2, 0, -1]\ncosts: [joint, absolute]"), "costs[1]",
+     "absolute angles in the plane"),
+    (("  gravity: [0, 0, -g]", "  gravity: [0, -g]"), "robot.gravity", "expected 3 components"),
+])
+def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
+    path = tmp_path / "arm.yaml"
+    text = SPATIAL.read_text()
+    assert edit[0] in text
+    path.write_text(text.replace(edit[0], edit[1], 1))
+    with pytest.raises(InputError) as caught:
+        load(path, tables=True)
+    assert caught.value.key == key and words in caught.value.message, caught.value
+    assert caught.value.accepted
+
+
+def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():
+    """Each cost's q̈ meets J q̈ = p̈ − J̇q̇ exactly (a 3-D task), and its τ is what the
+    numeric Newton–Euler needs for that q̈ at the state."""
+    a = load(SPATIAL, tables=True)
+    d = derivation(a)
+    assert set(d.solutions) == {"joint", "inertia", "torque"}
+    st = d.state
+    b = sp.Matrix(a.pdd) - st.Jdot_qd
+    numeric = ne.NumericChain.of(a.robot, a.values)
+    q, qd = (np.array([float(x) for x in v]) for v in (a.q, a.qd))
+    for cid, s in d.solutions.items():
+        assert (st.J * s.qdd - b).applyfunc(sp.expand) == sp.zeros(3, 1), cid
+        assert (st.M * s.qdd + st.h - s.tau).applyfunc(sp.expand) == sp.zeros(4, 1), cid
+        qdd = np.array([float(x.xreplace(a.values)) for x in s.qdd])
+        tau = np.array([float(x.xreplace(a.values)) for x in s.tau])
+        assert np.allclose(tau, ne.inverse_dynamics(numeric, q, qd, qdd), atol=1e-12), cid
+        assert np.allclose(ne.tool_acceleration(numeric, q, qd, qdd),
+                           [float(x.xreplace(a.values)) for x in a.pdd], atol=1e-12), cid
+    # the costs choose differently: the arm is redundant by one
+    assert d.solutions["joint"].qdd != d.solutions["inertia"].qdd

@@ -14,6 +14,8 @@ import sympy as sp
 
 from ..editions import EDITIONS
 from ..errors import InputError
+from . import chain
+from .chain import Chain
 from .document import read_yaml
 from .expressions import check_number, parse_expression
 from .trajectory import (Trajectory, TrajectoryError, lengths_at, read_trajectory,
@@ -83,7 +85,7 @@ class Assignment:
     title: str
     description: str
     parameters: dict[str, Parameter]
-    robot: Robot
+    robot: Robot | Chain  # a planar chain of links, or a DH table
     q: tuple[sp.Expr, ...]
     qd: tuple[sp.Expr, ...]
     pdd: tuple[sp.Expr, sp.Expr]
@@ -205,8 +207,10 @@ def _is_positive(expr: sp.Expr, values: dict) -> bool | None:
     return bool(at > 0)
 
 
-def load(path: str | Path) -> Assignment:
-    """Read and validate an assignment file."""
+def load(path: str | Path, *, tables: bool = False) -> Assignment:
+    """Read and validate an assignment file. An arm given as a DH table (`robot.dh`) is read
+    with `tables` alone: it is derived and solved (symbolic.chain), but the checks, results
+    and reports of the commands that load assignments are of planar arms only so far."""
     source = str(path)
     data, lines, digest = read_yaml(Path(path), source)
     r = _Reader(source, lines)
@@ -231,6 +235,14 @@ def load(path: str | Path) -> Assignment:
     values = {p.symbol: p.value for p in parameters.values() if p.value is not None}
     r.values = values
 
+    if isinstance(top["robot"], dict) and ("dh" in top["robot"] or "joints" in top["robot"]):
+        if not tables:
+            raise r.fail("robot.dh" if "dh" in top["robot"] else "robot.joints",
+                         "an arm given as a DH table is derived and solved (symbolic.chain), "
+                         "but its checks, results and reports are not built yet",
+                         accepted="a planar arm: robot: {gravity: [x, y], links: [...]}")
+        return _spatial(r, top, name, title, course, description, parameters, values, digest,
+                        source, lines)
     robot_data = r.mapping(top["robot"], "robot", {"gravity", "links"}, {"gravity", "links"})
     links_data = robot_data["links"]
     if not isinstance(links_data, list) or len(links_data) < 2:
@@ -275,6 +287,44 @@ def load(path: str | Path) -> Assignment:
                       robot=Robot(links=links, gravity=gravity), q=q, qd=qd, pdd=pdd, costs=costs,
                       source=source, sha256=digest, lines=lines, editions=editions,
                       trajectory=trajectory, variants=variants)
+
+
+def _spatial(r: _Reader, top: dict, name, title, course, description, parameters, values,
+             digest, source, lines) -> Assignment:
+    """An assignment whose robot is a DH table (spec.chain): the state, a 3-D task for the
+    tool point, the costs."""
+    robot = chain.read(r, top["robot"], lambda e: bool(_is_positive(e, values)))
+    n = robot.dof
+    state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
+    q = r.vector(state["q"], "state.q", n, "joint variables (one per joint)")
+    qd = r.vector(state["qd"], "state.qd", n, "joint velocities") if "qd" in state else (
+        (sp.Integer(0),) * n)
+    for key, vec in (("state.q", q), ("state.qd", qd)):
+        for i, v in enumerate(vec):
+            if v.free_symbols:
+                raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
+                             accepted="exact numbers such as -pi/4, 0.5 or 1/2")
+    task = r.mapping(top["task"], "task", {"pdd"}, {"pdd"})
+    pdd = r.vector(task["pdd"], "task.pdd", 3, "components (x, y, z)")
+    if n < 3:
+        raise r.fail("robot.joints", f"{n} joints cannot give the tool point every "
+                     "acceleration in space", accepted=f"3 to {chain.MAX_JOINTS} joints (more "
+                     "than 3 make the arm redundant, and the costs choose among the motions)")
+    for key in ("trajectory", "variants"):
+        if top.get(key) is not None:
+            raise r.fail(key, f"{key} is not yet read for an arm given as a DH table",
+                         accepted="an assignment without it, or a planar arm (robot.links)")
+    costs = _costs(r, top.get("costs", ["joint", "inertia", "torque"]), n, values)
+    for i, cost in enumerate(costs):
+        if cost.rule == "absolute":
+            raise r.fail(f"costs[{i}]", "the absolute cost weighs the links' absolute angles "
+                         "in the plane, which a spatial arm does not have",
+                         accepted="joint, inertia, torque or a custom weight")
+    editions = _editions(r, top.get("editions", {}), parameters, costs)
+    return Assignment(name=name, title=title, course=course, description=description,
+                      parameters=parameters, robot=robot, q=q, qd=qd, pdd=pdd, costs=costs,
+                      source=source, sha256=digest, lines=lines, editions=editions,
+                      trajectory=None, variants=None)
 
 
 def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:

@@ -61,3 +61,85 @@ def box(mass: sp.Expr, x: sp.Expr, y: sp.Expr, z: sp.Expr) -> sp.Matrix:
     """The inertia about its centre of a uniform box of sides x, y, z along the frame's axes."""
     return sp.diag(mass * (y**2 + z**2) / 12, mass * (x**2 + z**2) / 12,
                    mass * (x**2 + y**2) / 12)
+
+
+# --- reading an assignment's `robot: {dh: ..., joints: [...]}` -----------------------------
+
+ROBOT_KEYS = {"dh", "joints", "gravity", "tool"}
+JOINT_KEYS = {"type", "a", "alpha", "d", "theta", "mass", "com", "inertia", "name"}
+MAX_JOINTS = 7
+INERTIA_ACCEPTED = ("a 3x3 symmetric matrix about the centre of mass in the link's frame, "
+                    "{rod: LENGTH, axis: x | y | z} (a thin rod through the centre of mass) or "
+                    "{box: [X, Y, Z]} (a uniform box of those sides)")
+
+
+def read(r, data: dict, positive) -> Chain:
+    """The chain of `robot` (r: the assignment's reader, for typed values and errors that name
+    the file, key and line; positive(expr): whether an expression is > 0 at the values)."""
+    spec = r.mapping(data, "robot", ROBOT_KEYS, {"dh", "joints", "gravity"})
+    convention = spec["dh"]
+    if convention not in CONVENTIONS:
+        raise r.fail("robot.dh", f"unknown convention {convention!r}",
+                     accepted="standard (Spong, Siciliano: joint i about z_{i-1}) or modified "
+                              "(Craig: joint i about z_i, a and alpha of the link before it)")
+    rows = spec["joints"]
+    if not isinstance(rows, list) or not 1 <= len(rows) <= MAX_JOINTS:
+        raise r.fail("robot.joints", f"expected a list of 1 to {MAX_JOINTS} joints",
+                     accepted="a list of {type: revolute | prismatic, a, alpha, d, theta, mass, "
+                              "com, inertia} mappings, base to tip")
+    joints = tuple(_joint(r, row, f"robot.joints[{i}]", positive) for i, row in enumerate(rows))
+    gravity = r.vector(spec["gravity"], "robot.gravity", 3, "components (x, y, z)")
+    tool = (r.vector(spec["tool"], "robot.tool", 3, "coordinates in the last frame")
+            if "tool" in spec else (sp.Integer(0),) * 3)
+    return Chain(convention, joints, gravity, tool)
+
+
+def _joint(r, data, key: str, positive) -> Joint:
+    spec = r.mapping(data, key, JOINT_KEYS, {"type", "mass"})
+    kind = spec["type"]
+    if kind not in JOINT_TYPES:
+        raise r.fail(f"{key}.type", f"unknown joint type {kind!r}",
+                     accepted="revolute (its variable adds to theta) or prismatic (to d)")
+    value = {k: r.expr(spec[k], f"{key}.{k}") if k in spec else sp.Integer(0)
+             for k in ("a", "alpha", "d", "theta")}
+    mass = r.expr(spec["mass"], f"{key}.mass")
+    if not positive(mass):
+        raise r.fail(f"{key}.mass", f"mass must be positive, got {mass}",
+                     accepted="a positive number or an expression of positive parameters")
+    com = (r.vector(spec["com"], f"{key}.com", 3, "coordinates in the link's frame")
+           if "com" in spec else (sp.Integer(0),) * 3)
+    inertia = _inertia(r, spec.get("inertia"), f"{key}.inertia", mass, positive)
+    return Joint(kind, value["a"], value["alpha"], value["d"], value["theta"], mass, com, inertia)
+
+
+def _inertia(r, data, key: str, mass, positive) -> sp.Matrix:
+    if data is None:
+        return sp.zeros(3, 3)  # a point mass at the centre of mass
+    if isinstance(data, dict) and "rod" in data:
+        spec = r.mapping(data, key, {"rod", "axis"}, {"rod"})
+        axis = spec.get("axis", "x")
+        if axis not in ("x", "y", "z"):
+            raise r.fail(f"{key}.axis", f"unknown axis {axis!r}", accepted="x, y or z")
+        length = r.expr(spec["rod"], f"{key}.rod")
+        if not positive(length):
+            raise r.fail(f"{key}.rod", f"a rod's length must be positive, got {length}",
+                         accepted="a positive number or an expression of positive parameters")
+        return rod(mass, length, "xyz".index(axis))
+    if isinstance(data, dict) and "box" in data:
+        spec = r.mapping(data, key, {"box"}, {"box"})
+        sides = r.vector(spec["box"], f"{key}.box", 3, "sides (x, y, z)")
+        for i, side in enumerate(sides):
+            if not positive(side):
+                raise r.fail(f"{key}.box[{i}]", f"a side must be positive, got {side}",
+                             accepted="a positive number or an expression of positive "
+                                      "parameters")
+        return box(mass, *sides)
+    if not isinstance(data, list):
+        raise r.fail(key, "expected an inertia", accepted=INERTIA_ACCEPTED)
+    if len(data) != 3 or not all(isinstance(row, list) and len(row) == 3 for row in data):
+        raise r.fail(key, "expected 3 rows of 3 entries", accepted=INERTIA_ACCEPTED)
+    I = sp.Matrix([[r.expr(v, f"{key}[{i}][{j}]") for j, v in enumerate(row)]
+                   for i, row in enumerate(data)])
+    if not (I - I.T).is_zero_matrix:
+        raise r.fail(key, "the inertia matrix is not symmetric", accepted=INERTIA_ACCEPTED)
+    return I

@@ -10,7 +10,8 @@ import sympy as sp
 
 from .. import budget, store
 from ..spec.assignment import Assignment, Robot
-from . import codec
+from ..spec.chain import Chain
+from . import chain, codec
 from . import model as _model
 from .model import Model, State, at_state
 from .solutions import Solution, solve_all
@@ -37,9 +38,12 @@ class Derivation:
         return self.assignment.values
 
 
-def model(robot: Robot) -> Model:
+def model(robot: Robot | Chain) -> Model:
     """derive(robot), or the model stored for the same exact inputs and deriving code, if it
-    is the arm's (codec.check_model: a damaged or forged entry is derived again)."""
+    is the arm's (codec.check_model: a damaged or forged entry is derived again). A DH table
+    is derived each time (symbolic.chain)."""
+    if isinstance(robot, Chain):
+        return chain.derive(robot)
     return store.cached("models", codec.robot_material(robot),
                         code=("derivations.symbolic.model", "derivations.symbolic.codec"),
                         compute=lambda: _model.derive(robot), dump=codec.dump_model,

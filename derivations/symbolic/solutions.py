@@ -96,7 +96,7 @@ def check_regular(state: State, assignment: Assignment) -> None:
 
 
 def _rank(J: sp.Matrix) -> int:
-    """The rank of a 2×n J over the field of its entries: 2 unless the Gram determinant
+    """The rank of an m×n J over the field of its entries: m unless the Gram determinant
     det(J Jᵀ) is zero (computed exactly, as the solutions are)."""
     if all(e.is_Rational for e in J):
         return _domain_matrix(J).rank()
@@ -104,8 +104,9 @@ def _rank(J: sp.Matrix) -> int:
     rows = [[K.element(e) for e in J.row(i)] for i in range(J.rows)]
     if not any(a for row in rows for a in row):
         return 0
-    gram = _mat(K, rows, _transpose(rows))
-    return 2 if _det2(K, gram) else 1
+    if _det(K, _mat(K, rows, _transpose(rows))):
+        return J.rows
+    return 1 if J.rows == 2 else J.applyfunc(sp.expand).rank(simplify=True)
 
 
 NEAR_SINGULAR = 1e3  # cond(J) past which a pose is called close to singular
@@ -123,9 +124,14 @@ def condition_number(state: State, values: dict) -> float | None:
     det = sp.N(sp.expand(JJt.det()), 40)
     if det <= 0:
         return float("inf")
-    a, b, c = (sp.N(x, 40) for x in (JJt[0, 0], JJt[0, 1], JJt[1, 1]))
-    largest = (a + c + sp.sqrt((a - c) ** 2 + 4 * b ** 2)) / 2
-    return float(largest / sp.sqrt(det))
+    if J.rows == 2:
+        a, b, c = (sp.N(x, 40) for x in (JJt[0, 0], JJt[0, 1], JJt[1, 1]))
+        largest = (a + c + sp.sqrt((a - c) ** 2 + 4 * b ** 2)) / 2
+        return float(largest / sp.sqrt(det))
+    import mpmath  # the eigenvalues σ² of J Jᵀ to 40 digits
+    with mpmath.workdps(40):
+        eigenvalues = mpmath.eigsy(mpmath.matrix(JJt.evalf(40).tolist()), eigvals_only=True)
+        return float(mpmath.sqrt(max(eigenvalues) / min(eigenvalues)))
 
 
 def solve(cost: Cost, state: State, b: sp.Matrix) -> Solution:
@@ -371,10 +377,10 @@ class _Problem:
             y = _mat(K, Minv, self.h)                          # M⁻¹h = y/dm
             Winv, dw = _inverse(K, W)
             T = _mat(K, _transpose(Y), _mat(K, Winv, Y))       # G W⁻¹ Gᵀ = T/(dm² dw)
-            D = _det2(K, T)
+            D = _det(K, T)
             self._bounded(K.mul(dm, D), D)                     # q̈ over dm D, τ over D
             rhs = _add(_scale(K, b, dm), _mat(K, J, y))        # (dm b + J y)/dm = b + J M⁻¹ h
-            c = _mat(K, _adj2(T), rhs)
+            c = _mat(K, _adj(K, T), rhs)
             tau = _mat(K, Winv, _mat(K, Y, c))                 # τ = W⁻¹Gᵀλ, over D
             lam = _scale(K, c, K.mul(dm, dw))                  # λ = T⁻¹(…)·dm² dw/dm, over D
             qdd_num = _add(_mat(K, Minv, tau), _scale(K, y, -D))
@@ -385,9 +391,9 @@ class _Problem:
             Hinv, dh = self.Minv() if cost.rule == "inertia" else _inverse(K, W)
             X = _mat(K, Hinv, JT)                              # H⁻¹Jᵀ = X/dh
             S = _mat(K, J, X)                                  # J H⁻¹ Jᵀ = S/dh
-            D = _det2(K, S)
+            D = _det(K, S)
             self._bounded(D, D)                                # q̈ and τ over D
-            c = _mat(K, _adj2(S), b)
+            c = _mat(K, _adj(K, S), b)
             qdd = (_mat(K, X, c), D)                           # H⁻¹Jᵀλ, λ = dh·adj(S) b/D
             lam = _scale(K, c, dh)
             tau = (_add(_mat(K, self.M, qdd[0]), _scale(K, self.h, D)), D)
@@ -503,12 +509,20 @@ def _scale(K, A, c):
     return [[K.mul(a, c) for a in row] for row in A]
 
 
-def _det2(K, A):
-    return K.reduce(A[0][0] * A[1][1] - A[0][1] * A[1][0])
+def _det(K, A):
+    """det A of the task's m×m system (m = 2 in the plane, 3 for a point in space)."""
+    if len(A) == 2:
+        return K.reduce(A[0][0] * A[1][1] - A[0][1] * A[1][0])
+    return K.reduce(fields.determinant(K, A))
 
 
-def _adj2(A):
-    return [[A[1][1], -A[0][1]], [-A[1][0], A[0][0]]]
+def _adj(K, A):
+    """adj A, with A adj A = det A · I."""
+    if len(A) == 2:
+        return [[A[1][1], -A[0][1]], [-A[1][0], A[0][0]]]
+    m = len(A)
+    return [[K.reduce(fields.minor_det(K, A, j, i)) * (-1 if (i + j) % 2 else 1)
+             for j in range(m)] for i in range(m)]
 
 
 MAX_ADJUGATE = 6  # a matrix of parameters is inverted by its adjugate up to this size
