@@ -19,9 +19,10 @@ from derivations.symbolic.derivation import derivation
 from tests.conftest import HANG, ROOT
 
 ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi / 3, sp.pi / 7]
+RIGHT_ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi]  # the textbooks' tables
 
 
-def _random_chain(rng: random.Random, n: int, convention: str) -> Chain:
+def _random_chain(rng: random.Random, n: int, convention: str, angles=ANGLES) -> Chain:
     """n joints of random types, lengths and offsets, masses and full (positive definite)
     inertia matrices, every number exact."""
     def r():
@@ -30,39 +31,51 @@ def _random_chain(rng: random.Random, n: int, convention: str) -> Chain:
     for _ in range(n):
         A = sp.Matrix(3, 3, lambda i, j: r())
         joints.append(Joint(type=rng.choice(["revolute", "prismatic"]), a=r(),
-                            alpha=rng.choice(ANGLES), d=r(), theta=rng.choice(ANGLES),
+                            alpha=rng.choice(angles), d=r(), theta=rng.choice(angles),
                             mass=sp.Rational(rng.randint(1, 8), 4), com=(r(), r(), r()),
                             inertia=A * A.T / 4 + sp.eye(3) / 10))
     return Chain(convention, tuple(joints), gravity=(r(), r(), -sp.Rational(981, 100)),
                  tool=(r(), r(), r()))
 
 
-@pytest.mark.parametrize("convention", ["standard", "modified"])
-@pytest.mark.parametrize("seed", range(6))
-def test_the_model_of_a_table_is_the_newton_euler_dynamics(seed, convention):
-    """M, C q̇, g, p and p̈ = J q̈ + J̇ q̇ at three random states of a random arm of 2 to 4
-    joints: the exact model evaluated against the numeric recursion, to round-off."""
-    rng = random.Random(seed)
-    arm = _random_chain(rng, 2 + seed % 3, convention)
+def _agrees_with_newton_euler(arm: Chain, rng: random.Random, states: int) -> None:
+    """M, C q̇, g, p and p̈ = J q̈ + J̇ q̇ of the exact model, evaluated at random states,
+    against the numeric recursion, to round-off."""
     m = chain.derive(arm)
     numeric = ne.NumericChain.of(arm)
     n = arm.dof
-    for _ in range(3):
+    f = sp.lambdify([m.q, m.qd], [m.M, m.C, m.g, m.p, m.J, m.Jdot_qd], "numpy")
+    for _ in range(states):
         q, qd, qdd = (np.array([rng.uniform(-2, 2) for _ in range(n)]) for _ in range(3))
-        at = dict(zip(m.q, q)) | dict(zip(m.qd, qd))
-
-        def ev(M):
-            return np.array(M.xreplace(at).evalf(), dtype=float)
-        M = ev(m.M)
+        M, C, g, p, J, Jdot_qd = (np.array(x, dtype=float) for x in f(q, qd))
         assert np.allclose(M, ne.inertia_matrix(numeric, q), atol=1e-12)
         assert np.allclose(M, M.T, atol=1e-12)
-        assert np.allclose(ev(m.C) @ qd, ne.velocity_torques(numeric, q, qd), atol=1e-12)
-        assert np.allclose(ev(m.g).ravel(), ne.gravity_torques(numeric, q), atol=1e-12)
-        tau = M @ qdd + ev(m.C) @ qd + ev(m.g).ravel()
+        assert np.allclose(C @ qd, ne.velocity_torques(numeric, q, qd), atol=1e-12)
+        assert np.allclose(g.ravel(), ne.gravity_torques(numeric, q), atol=1e-12)
+        tau = M @ qdd + C @ qd + g.ravel()
         assert np.allclose(tau, ne.inverse_dynamics(numeric, q, qd, qdd), atol=1e-12)
-        assert np.allclose(ev(m.p).ravel(), ne.tool_position(numeric, q), atol=1e-12)
-        assert np.allclose(ev(m.J) @ qdd + ev(m.Jdot_qd).ravel(),
-                           ne.tool_acceleration(numeric, q, qd, qdd), atol=1e-12)
+        assert np.allclose(p.ravel(), ne.tool_position(numeric, q), atol=1e-12)
+        assert np.allclose(J @ qdd + Jdot_qd.ravel(), ne.tool_acceleration(numeric, q, qd, qdd),
+                           atol=1e-12)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", range(6))
+def test_the_model_of_a_table_is_the_newton_euler_dynamics(seed, convention):
+    """Random arms of 2 to 4 joints whose angles need √3 and cos π/7, at three states each."""
+    rng = random.Random(seed)
+    _agrees_with_newton_euler(_random_chain(rng, 2 + seed % 3, convention), rng, 3)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("n", range(2, 8))
+def test_the_model_of_a_table_of_up_to_seven_joints_is_the_newton_euler_dynamics(n, convention):
+    """Random arms of n joints at right angles (as the textbooks' tables are), each type of
+    joint anywhere, at two states each: two of up to five joints, one of six or seven (a 6R
+    arm of full inertias has a C of 10⁵ operations)."""
+    rng = random.Random(f"{convention}{n}")
+    for _ in range(2 if n <= 5 else 1):
+        _agrees_with_newton_euler(_random_chain(rng, n, convention, RIGHT_ANGLES), rng, 2)
 
 
 def test_both_sides_see_a_prismatic_joint_and_a_revolute_one():
