@@ -16,6 +16,7 @@ from derivations.spec.assignment import Link, Robot, load
 from derivations.spec.chain import Chain, Joint, rod
 from derivations.symbolic import chain, model as planar
 from derivations.symbolic.derivation import derivation
+from derivations.symbolic.solutions import condition_number
 from tests.conftest import HANG, ROOT
 
 ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi / 3, sp.pi / 7]
@@ -197,3 +198,5 @@ def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():
                            [float(x.xreplace(a.values)) for x in a.pdd], atol=1e-12), cid
     # the costs choose differently: the arm is redundant by one
     assert d.solutions["joint"].qdd != d.solutions["inertia"].qdd
+    J = np.array(st.J.xreplace(a.values).evalf(), dtype=float)
+    assert condition_number(st, a.values) == pytest.approx(np.linalg.cond(J), rel=1e-12)
