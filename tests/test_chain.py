@@ -2,6 +2,8 @@
 links' Jacobians and energies) against the numeric Newton–Euler written on its own
 (checks.chain_newton_euler, homogeneous transforms), on random arms of revolute and prismatic
 joints in both conventions; and a planar arm written as a table against the planar model."""
+import dataclasses
+import json
 import random
 import subprocess
 import sys
@@ -11,6 +13,8 @@ import pytest
 import sympy as sp
 
 from derivations.checks import chain_newton_euler as ne
+from derivations.checks.chain_suite import run_chain_checks
+from derivations.results.schema import validate
 from derivations.errors import InputError
 from derivations.spec.assignment import Link, Robot, load
 from derivations.spec.chain import Chain, Joint, rod
@@ -144,14 +148,74 @@ def test_an_assignment_reads_a_dh_table_and_its_shorthands():
     assert arm.gravity == (0, 0, -g)
 
 
-def test_commands_say_a_dh_table_is_not_reported_yet(tmp_path):
-    """Every command loads without `tables`: one clear message, exit 2, nothing written."""
-    run = subprocess.run([sys.executable, "-m", "derivations", "results", str(SPATIAL), "--out",
-                          str(tmp_path / "out")], capture_output=True, text=True, cwd=ROOT,
-                         timeout=HANG)
+def _cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "derivations", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=HANG)
+
+
+def test_results_of_a_dh_table_are_derived_solved_and_checked(tmp_path):
+    """`results` writes the arm's results.json: its table, the 3-D task's solutions, and the
+    checks against Newton–Euler, finite differences and the costs' definitions, all passed."""
+    run = _cli("results", SPATIAL, "--out", tmp_path / "out")
+    assert run.returncode == 0, run.stderr
+    assert "M, C, g, J of 4 joints" in run.stdout
+    data = json.loads((tmp_path / "out" / "results.json").read_text())
+    validate(data, source="results.json")
+    assert data["robot"]["dh"] == "modified"
+    assert [j["type"] for j in data["robot"]["joints"]] == ["revolute", "revolute", "prismatic",
+                                                             "revolute"]
+    assert len(data["state"]["pdd"]) == 3 and len(data["solutions"]["joint"]["lambda"]) == 3
+    names = {c["name"] for c in data["checks"]}
+    assert {"tool_position", "newton_euler_M", "newton_euler_Cqd", "drift_fd", "skew_symmetry",
+            "kkt_residual", "null_space_perturbation", "scipy_minimize",
+            "solution_tau"} <= names
+    assert all(c["passed"] for c in data["checks"])
+    assert data["check_sample"]["random_arms"] == 0
+    d = derivation(load(SPATIAL, tables=True))
+    a = d.assignment
+    shown = [e["value"] for e in data["solutions"]["torque"]["tau"]]
+    assert shown == [float(sp.N(e.xreplace(a.values), 30)) for e in d.solutions["torque"].tau]
+
+
+def test_a_wrong_model_of_a_table_fails_its_checks():
+    """One inertia entry of M off by 1 % at every state, and C q̇ off: the checks say which."""
+    a = load(SPATIAL, tables=True)
+    d = derivation(a)
+    M = d.model.M.copy()
+    M[1, 1] = M[1, 1] * sp.Rational(101, 100)
+    C = d.model.C.copy()
+    C[0, 1] += sp.cos(d.model.q[0]) * d.model.qd[1] / 100
+    wrong = dataclasses.replace(d.model, M=M, C=C)
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    results = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=wrong)
+    failed = {r["name"] for r in results if not r["passed"]}
+    assert {"newton_euler_M", "newton_euler_tau", "newton_euler_Cqd"} <= failed
+    assert "tool_position" not in failed and "newton_euler_g" not in failed
+
+
+def test_commands_say_what_a_dh_table_does_not_have_yet(tmp_path):
+    """The report of such an arm, and the commands that would make it: one clear message,
+    exit 2, nothing written."""
+    run = _cli("build", SPATIAL, "--out", tmp_path / "out")
     assert run.returncode == 2
-    assert "robot.dh: an arm given as a DH table" in run.stderr and "not built yet" in run.stderr
+    assert "robot.dh: an arm given as a DH table has its results.json" in run.stderr
     assert not (tmp_path / "out").exists()
+    assert _cli("results", SPATIAL, "--out", tmp_path / "res").returncode == 0
+    run = _cli("report", tmp_path / "res" / "results.json", "--out", tmp_path / "report")
+    assert run.returncode == 2 and "its report (figures" in run.stderr
+    assert not (tmp_path / "report").exists()
+
+
+def test_a_results_file_says_how_many_rows_its_task_has(tmp_path):
+    """A planar arm's results.json whose p̈ has three entries is refused as input."""
+    run = _cli("results", ROOT / "data" / "two_link.yaml", "--out", tmp_path / "out",
+               "--random-cases", "-1", "--no-motion")
+    assert run.returncode == 0, run.stderr
+    data = json.loads((tmp_path / "out" / "results.json").read_text())
+    data["state"]["pdd"].append(data["state"]["pdd"][0])
+    with pytest.raises(InputError) as caught:
+        validate(data, source="results.json")
+    assert caught.value.key == "state.pdd" and "task of 2 rows" in caught.value.message
 
 
 @pytest.mark.parametrize("edit, key, words", [

@@ -176,3 +176,21 @@ def tool_position(chain: NumericChain, q) -> np.ndarray:
 def tool_acceleration(chain: NumericChain, q, qd, qdd) -> np.ndarray:
     """p̈ = J q̈ + J̇ q̇ of the tool point from the forward pass (fixed base)."""
     return forward_pass(chain, *(np.asarray(x, float) for x in (q, qd, qdd)), np.zeros(3))[3]
+
+
+def geometric_jacobian(chain: NumericChain, q) -> np.ndarray:
+    """J of the tool point from the joints' axes (3, n): z_j × (p − P_j) for a revolute
+    joint, z_j for a prismatic one."""
+    T = transforms(chain, np.asarray(q, float))
+    z, P = _axes(chain, T)
+    p = T[-1][:3, :3] @ chain.tool + T[-1][:3, 3]
+    return np.stack([np.cross(z[j], p - P[j]) if chain.revolute[j] else z[j]
+                     for j in range(chain.dof)], -1)
+
+
+def size(chain: NumericChain, q) -> float:
+    """The arm's reach for the checks' floors: Σ |a_i| + |d_i| (and a prismatic joint's
+    extension at q) + |tool|."""
+    extension = np.abs(np.where(chain.revolute, 0.0, np.asarray(q, float))).sum()
+    return float(np.abs(chain.a).sum() + np.abs(chain.d).sum() + extension
+                 + np.linalg.norm(chain.tool))

@@ -72,6 +72,8 @@ class Check:
 CHECKS: dict[str, Check] = {
     "tip_position": Check("tip position p(q) vs Σ_j l_j e(θ_j) (independent forward kinematics)",
                           EXACT, "L"),
+    "tool_position": Check("tool position p(q) vs the product of the DH table's homogeneous "
+                           "transforms (numeric)", EXACT, "L"),
     "jacobian_fd": Check("Jacobian J(q) vs central differences of p(q)", DIFFERENCE, "L",
                          FIRST_STEP, FIRST_RULE),
     "drift_fd": Check("J̇q̇ vs central difference of J(q + t q̇) q̇ at t = 0", DIFFERENCE, "L w²",

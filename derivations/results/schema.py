@@ -28,6 +28,8 @@ ENTRY = {"type": "object", "required": ["latex", "srepr", "value"],
                         "exact_displayed": {"type": "boolean"}}}
 VECTOR = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": MAX_DOF}
 TWO = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 2}
+TASK = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 3}  # the plane, or space
+THREE = {"type": "array", "items": ENTRY, "minItems": 3, "maxItems": 3}
 MATRIX = {"type": "object", "required": ["latex", "shape", "entries"],
           "properties": {"latex": TEXT,
                          "shape": {"type": "array", "minItems": 2, "maxItems": 2,
@@ -44,7 +46,7 @@ STEPS = {"type": "object",
          "required": ["Q", "f", "constant", "Q_inv", "JQJ", "JQJ_inv", "rhs", "qdd_load",
                       "tau_terms", "norms"],
          "properties": {"Q": MATRIX, "f": VECTOR, "constant": ENTRY, "Q_inv": MATRIX,
-                        "JQJ": MATRIX, "JQJ_inv": MATRIX, "rhs": TWO, "qdd_load": VECTOR,
+                        "JQJ": MATRIX, "JQJ_inv": MATRIX, "rhs": TASK, "qdd_load": VECTOR,
                         "tau_terms": {"type": "array", "minItems": 1, "maxItems": MAX_DOF,
                                       "items": VECTOR},
                         "norms": {"type": "object", "required": ["qdd_load", "qdd_task"],
@@ -56,7 +58,7 @@ SOLUTION = {"type": "object",
                                              "torque_weight"]},
                            "label": TEXT, "at_parameter_values": {"type": "boolean"},
                            "method": {"enum": list(METHODS)}, "reason": TEXT,
-                           "W": MATRIX, "qdd": VECTOR, "tau": VECTOR, "lambda": TWO,
+                           "W": MATRIX, "qdd": VECTOR, "tau": VECTOR, "lambda": TASK,
                            "cost": ENTRY, "steps": {"oneOf": [{"type": "null"}, STEPS]},
                            "norms": {"type": "object", "required": ["qdd", "tau"],
                                      "properties": {"qdd": MAYBE_NUMBER, "tau": MAYBE_NUMBER}}}}
@@ -121,19 +123,36 @@ SCHEMA: dict[str, Any] = {
                                "required": ["latex", "exact", "unit", "description"],
                                "properties": {"latex": TEXT, "unit": TEXT, "description": TEXT,
                                               "exact": {"oneOf": [ENTRY, {"type": "null"}]}}}},
-        "robot": {"type": "object", "required": ["dof", "gravity", "links"],
-                  "properties": {"dof": {"type": "integer", "minimum": 2, "maximum": MAX_DOF},
-                                 "gravity": TWO,
-                                 "links": {"type": "array", "minItems": 2, "maxItems": MAX_DOF,
-                                           "items": {"type": "object",
-                                                     "required": ["length", "mass", "com",
-                                                                  "inertia"],
-                                                     "additionalProperties": ENTRY}}}},
+        "robot": {"oneOf": [
+            {"type": "object", "required": ["dof", "gravity", "links"],
+             "properties": {"dof": {"type": "integer", "minimum": 2, "maximum": MAX_DOF},
+                            "gravity": TWO,
+                            "links": {"type": "array", "minItems": 2, "maxItems": MAX_DOF,
+                                      "items": {"type": "object",
+                                                "required": ["length", "mass", "com",
+                                                             "inertia"],
+                                                "additionalProperties": ENTRY}}}},
+            {"type": "object", "required": ["dof", "gravity", "dh", "tool", "joints"],
+             "properties": {"dof": {"type": "integer", "minimum": 3, "maximum": MAX_DOF},
+                            "gravity": THREE, "dh": {"enum": ["standard", "modified"]},
+                            "tool": THREE,
+                            "joints": {"type": "array", "minItems": 3, "maxItems": MAX_DOF,
+                                       "items": {"type": "object",
+                                                 "required": ["type", "a", "alpha", "d",
+                                                              "theta", "mass", "com",
+                                                              "inertia"],
+                                                 "properties": {
+                                                     "type": {"enum": ["revolute",
+                                                                       "prismatic"]},
+                                                     **{k: ENTRY for k in (
+                                                         "a", "alpha", "d", "theta",
+                                                         "mass")},
+                                                     "com": THREE, "inertia": MATRIX}}}}}]},
         "geometry": {"oneOf": [{"type": "null"},
                                {"type": "object", "required": ["joints", "coms"],
                                 "properties": {"joints": POINTS, "coms": POINTS}}]},
         "state": {"type": "object", "required": ["q", "qd", "pdd"],
-                  "properties": {"q": VECTOR, "qd": VECTOR, "pdd": TWO}},
+                  "properties": {"q": VECTOR, "qd": VECTOR, "pdd": TASK}},
         "model": {"type": "object", "required": ["general", "at_state"],
                   "properties": {
                       "general": {"type": "object", "required": MODEL_KEYS,
@@ -251,10 +270,19 @@ def _math(data: Any, source: str, path: tuple = ()) -> None:
 def _consistent(data: dict, source: str) -> None:
     """What a schema cannot say: every vector as long as the arm has joints."""
     n = data["robot"]["dof"]
-    lengths = {"robot.links": len(data["robot"]["links"]),
+    arm = "links" if "links" in data["robot"] else "joints"
+    lengths = {f"robot.{arm}": len(data["robot"][arm]),
                "state.q": len(data["state"]["q"]), "state.qd": len(data["state"]["qd"])}
     for cid, s in data["solutions"].items():
         lengths |= {f"solutions.{cid}.qdd": len(s["qdd"]), f"solutions.{cid}.tau": len(s["tau"])}
+    task = 3 if arm == "joints" else 2  # a point in space, or in the plane
+    tasks = {"state.pdd": len(data["state"]["pdd"])}
+    tasks |= {f"solutions.{cid}.lambda": len(s["lambda"]) for cid, s in data["solutions"].items()}
+    for key, length in tasks.items():
+        if length != task:
+            raise InputError(f"has {length} entries for a task of {task} rows", file=source,
+                             key=key, accepted="the results.json that `python -m derivations "
+                                               "results` writes")
     for key, length in lengths.items():
         if length != n:
             raise InputError(f"has {length} entries for an arm of {n} joints (robot.dof)",

@@ -9,6 +9,7 @@ import sympy as sp
 
 from ..notation import latex, srepr
 from ..symbolic import decimals
+from ..spec.chain import Chain
 from ..symbolic.derivation import Derivation
 from ..symbolic.solutions import PRINTED_BUDGET, Solution, task_rhs, too_large
 from ..symbolic.steps import Steps
@@ -69,6 +70,8 @@ def geometry(a) -> dict[str, Any] | None:
     """Joint and centre-of-mass positions of the assignment `a` at its pose and parameter
     values (for the arm figure), each coordinate the double nearest to its exact value."""
     values = a.values
+    if isinstance(a.robot, Chain):
+        return None  # the figures of a spatial arm are not drawn yet
     theta, x, y = sp.Integer(0), sp.Integer(0), sp.Integer(0)
     joints, coms = [[0.0, 0.0]], []
     for link, q in zip(a.robot.links, a.q):
@@ -202,11 +205,7 @@ def statement(a) -> dict[str, Any]:
                                   if p.value is not None else None,
                                   "unit": p.unit, "description": p.description}
                            for name, p in a.parameters.items()},
-        "robot": {"dof": a.robot.dof,
-                  "gravity": vector(sp.Matrix(a.robot.gravity), values),
-                  "links": [{k: entry(getattr(link, k), values)
-                             for k in ("length", "mass", "com", "inertia")}
-                            for link in a.robot.links]},
+        "robot": robot(a.robot, values),
         "geometry": geometry(a),
         "state": {"q": vector(sp.Matrix(a.q), {}), "qd": vector(sp.Matrix(a.qd), {}),
                   "pdd": vector(sp.Matrix(a.pdd), values)},
@@ -214,6 +213,21 @@ def statement(a) -> dict[str, Any]:
                          "W": matrix(c.weight, values) if c.weight is not None else None}
                   for c in a.costs},
     }
+
+
+def robot(arm, values: dict) -> dict[str, Any]:
+    """The arm as the assignment gives it: its links (planar), or its DH table."""
+    out = {"dof": arm.dof, "gravity": vector(sp.Matrix(arm.gravity), values)}
+    if isinstance(arm, Chain):
+        return out | {"dh": arm.convention, "tool": vector(sp.Matrix(arm.tool), values),
+                      "joints": [{"type": j.type,
+                                  **{k: entry(sp.sympify(getattr(j, k)), values)
+                                     for k in ("a", "alpha", "d", "theta", "mass")},
+                                  "com": vector(sp.Matrix(j.com), values),
+                                  "inertia": matrix(j.inertia, values)} for j in arm.joints]}
+    return out | {"links": [{k: entry(getattr(link, k), values)
+                             for k in ("length", "mass", "com", "inertia")}
+                            for link in arm.links]}
 
 
 def extend(out: dict[str, Any], *, checks: list | None = None, claims: list | None = None,

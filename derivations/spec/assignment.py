@@ -209,8 +209,8 @@ def _is_positive(expr: sp.Expr, values: dict) -> bool | None:
 
 def load(path: str | Path, *, tables: bool = False) -> Assignment:
     """Read and validate an assignment file. An arm given as a DH table (`robot.dh`) is read
-    with `tables` alone: it is derived and solved (symbolic.chain), but the checks, results
-    and reports of the commands that load assignments are of planar arms only so far."""
+    with `tables` alone: `results` takes it (symbolic.chain, checks.chain_suite), the other
+    commands' outputs are of planar arms only so far."""
     source = str(path)
     data, lines, digest = read_yaml(Path(path), source)
     r = _Reader(source, lines)
@@ -238,8 +238,9 @@ def load(path: str | Path, *, tables: bool = False) -> Assignment:
     if isinstance(top["robot"], dict) and ("dh" in top["robot"] or "joints" in top["robot"]):
         if not tables:
             raise r.fail("robot.dh" if "dh" in top["robot"] else "robot.joints",
-                         "an arm given as a DH table is derived and solved (symbolic.chain), "
-                         "but its checks, results and reports are not built yet",
+                         "an arm given as a DH table has its results.json (`python -m "
+                         "derivations results`), but not yet this command's outputs (its "
+                         "figures, report, code, handout, variants or claims)",
                          accepted="a planar arm: robot: {gravity: [x, y], links: [...]}")
         return _spatial(r, top, name, title, course, description, parameters, values, digest,
                         source, lines)

@@ -61,8 +61,9 @@ def derivation(assignment: Assignment, *, seconds: float | None = None,
         with budget.limit(seconds):
             model_ = model(a.robot)
             if log is not None:
+                parts = "joints" if isinstance(a.robot, Chain) else "links"
                 log(f"  model   {time.perf_counter() - began:6.2f} s  M, C, g, J of "
-                    f"{a.robot.dof} links")
+                    f"{a.robot.dof} {parts}")
             state = at_state(model_, a.q, a.qd)
     except budget.OutOfTime:
         raise a.fail("robot.links", f"deriving the model of {a.robot.dof} links with "
