@@ -159,7 +159,9 @@ def compute(assignment: Assignment, options: Options, *, digest: str | None = No
         if isinstance(a.robot, Chain):  # a DH table: its arm's checks, no random arms yet
             from .checks.chain_suite import run_chain_checks
             checks = require_passed(run_chain_checks(a.robot, values, a.q, a.qd, a.pdd,
-                                                     d.solutions, model=d.model, log=log))
+                                                     d.solutions, model=d.model,
+                                                     random_cases=options.random_cases,
+                                                     stored=True, log=log))
         else:
             checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
                                                model=d.model,
@@ -177,7 +179,10 @@ def compute(assignment: Assignment, options: Options, *, digest: str | None = No
         # who wrote the submission and where it is: the report's title page says so
         submission = {"claims_file": str(options.claims), **claims_file.submission}
         log(f"claims  {time.perf_counter() - start:6.2f} s  {len(judged)} claims judged")
-    random_arms = 0 if isinstance(a.robot, Chain) else max(options.random_cases, 0)
+    random_arms = max(options.random_cases, 0)
+    if isinstance(a.robot, Chain):  # one random table per TABLE_SHARE random arms
+        from .checks.chain_suite import TABLE_SHARE
+        random_arms //= TABLE_SHARE
     data = extend(data, checks=checks, claims=judged, notation=notation,
                   random_arms=random_arms, trajectory=motion)
     data["cost_order"] = [c.id for c in a.costs]  # the costs' letters, solved or not

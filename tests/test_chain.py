@@ -156,9 +156,9 @@ def _cli(*args, cwd=ROOT):
 def test_results_of_a_dh_table_are_derived_solved_and_checked(tmp_path):
     """`results` writes the arm's results.json: its table, the 3-D task's solutions, and the
     checks against Newton–Euler, finite differences and the costs' definitions, all passed."""
-    run = _cli("results", SPATIAL, "--out", tmp_path / "out")
+    run = _cli("results", SPATIAL, "--out", tmp_path / "out", "--random-cases", "15")
     assert run.returncode == 0, run.stderr
-    assert "M, C, g, J of 4 joints" in run.stdout
+    assert "M, C, g, J of 4 joints" in run.stdout and "3 random tables" in run.stdout
     data = json.loads((tmp_path / "out" / "results.json").read_text())
     validate(data, source="results.json")
     assert data["robot"]["dh"] == "modified"
@@ -170,7 +170,9 @@ def test_results_of_a_dh_table_are_derived_solved_and_checked(tmp_path):
             "kkt_residual", "null_space_perturbation", "scipy_minimize",
             "solution_tau"} <= names
     assert all(c["passed"] for c in data["checks"])
-    assert data["check_sample"]["random_arms"] == 0
+    random = {c["name"]: c["cases"] for c in data["checks"] if c["scope"] == "random"}
+    assert random["newton_euler_M"] == 3 and random["kkt_residual"] == 9  # 3 costs each
+    assert data["check_sample"]["random_arms"] == 3
     d = derivation(load(SPATIAL, tables=True))
     a = d.assignment
     shown = [e["value"] for e in data["solutions"]["torque"]["tau"]]
@@ -187,20 +189,42 @@ def test_a_wrong_model_of_a_table_fails_its_checks():
     C[0, 1] += sp.cos(d.model.q[0]) * d.model.qd[1] / 100
     wrong = dataclasses.replace(d.model, M=M, C=C)
     values = {s: a.values.get(s, 1) for s in a.symbols.values()}
-    results = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=wrong)
+    results = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=wrong,
+                               random_cases=0)
     failed = {r["name"] for r in results if not r["passed"]}
     assert {"newton_euler_M", "newton_euler_tau", "newton_euler_Cqd"} <= failed
     assert "tool_position" not in failed and "newton_euler_g" not in failed
 
 
+def test_a_wrong_derivation_fails_the_random_tables(monkeypatch):
+    """The random tables are derived by symbolic.chain as the assignment is: a derivation
+    that loses the links' rotational inertia fails them."""
+    from derivations.checks import chain_suite
+    a = load(SPATIAL, tables=True)
+    d = derivation(a)
+    real = chain.derive
+
+    def point_masses(table):
+        return real(dataclasses.replace(table, joints=tuple(
+            dataclasses.replace(j, inertia=sp.zeros(3, 3)) for j in table.joints)))
+    monkeypatch.setattr(chain_suite.symbolic_chain, "derive", point_masses)
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    results = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                               random_cases=10)
+    failed = {(r["name"], r["scope"]) for r in results if not r["passed"]}
+    assert ("newton_euler_M", "random") in failed
+    assert not any(scope == "assignment" for _, scope in failed)
+
+
 def test_commands_say_what_a_dh_table_does_not_have_yet(tmp_path):
     """The report of such an arm, and the commands that would make it: one clear message,
     exit 2, nothing written."""
-    run = _cli("build", SPATIAL, "--out", tmp_path / "out")
+    run = _cli("build", SPATIAL, "--out", tmp_path / "out", "--random-cases", "-1")
     assert run.returncode == 2
     assert "robot.dh: an arm given as a DH table has its results.json" in run.stderr
     assert not (tmp_path / "out").exists()
-    assert _cli("results", SPATIAL, "--out", tmp_path / "res").returncode == 0
+    assert _cli("results", SPATIAL, "--out", tmp_path / "res", "--random-cases", "-1"
+                ).returncode == 0
     run = _cli("report", tmp_path / "res" / "results.json", "--out", tmp_path / "report")
     assert run.returncode == 2 and "its report (figures" in run.stderr
     assert not (tmp_path / "report").exists()

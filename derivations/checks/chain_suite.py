@@ -9,31 +9,73 @@ Newton–Euler's M and h and the joints' geometric J, null-space perturbations a
 errors and floors are checks.suite's, with L the arm's reach (Σ |a_i| + |d_i| + |tool|, a
 prismatic joint's extension included).
 
-Random tables (tests/test_chain.py checks the model on them) are not part of a build's checks
-yet: each would be derived on its own, with no generic model to share.
+Random tables: one in five of the random arms the options ask for (40 of the default 200),
+each a table of 3 to 5 joints of random types at right angles (the textbooks' tables), in
+either convention, with exact random lengths, masses and full inertias, derived by
+symbolic.chain on its own (there is no generic model to share) and checked at one random
+state against Newton–Euler; its costs joint, inertia and torque are solved by the product's
+solver (symbolic.solutions, exactly over the rationals of the model's doubles) and judged as
+the assignment's are. They depend on the seed alone and are kept in the store (kind
+"chain_checks").
 """
 from __future__ import annotations
 
+import functools
 import time
 
 import numpy as np
 import sympy as sp
 
-from ..spec.chain import Chain
+from .. import store
+from ..spec.assignment import Cost
+from ..spec.chain import Chain, Joint
+from ..symbolic import chain as symbolic_chain
 from ..symbolic.model import Model
 from . import chain_newton_euler as ne
 from .finite_differences import FIRST_STEP, along, gradient
 from .optimality import CostDefinition, minimise, perturbation_decrease
-from .suite import (SOLUTION_CHECKS, Collector, Scales, _definition, _fmt, _flat_max, _mv,
-                    _unusable, _vector, compare)
+from . import stored as _stored
+from .suite import (CHECKS, SOLUTION_CHECKS, SOLVER_ERRORS, Collector, Scales, _definition,
+                    _exact, _fmt, _flat_max, _mv, _unusable, _vector, compare)
 from .arms import number
+from ..symbolic import solutions as solver
+from ..symbolic.model import State
+
+TABLE_SHARE = 5  # one random table per this many random arms of the options
+KIND = "chain_checks"
+CODE = ("derivations.checks.chain_suite",)
+TABLE_COSTS = tuple(Cost(rule, "torque" if rule == "torque" else "acceleration", rule)
+                    for rule in ("joint", "inertia", "torque"))
 
 
 def run_chain_checks(chain: Chain, values: dict, q, qd, pdd, solutions: dict, *,
-                     model: Model, sampled_states: int = 16, seed: int = 0,
-                     log=None) -> list[dict]:
+                     model: Model, random_cases: int = 200, sampled_states: int = 16,
+                     seed: int = 0, stored: bool = False, log=None) -> list[dict]:
+    """The assignment's checks, then those of random_cases // TABLE_SHARE random tables
+    (read from the store with `stored`, where a first run left them)."""
+    own, random_seed = np.random.SeedSequence(seed).spawn(2)
+    out = _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_states,
+                             np.random.default_rng(own), log)
+    tables = random_cases // TABLE_SHARE
+    if not tables:
+        return out
     began = time.perf_counter()
-    rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(2)[0])
+
+    def compute() -> list[dict]:
+        collector = Collector()
+        _random_table_checks(collector, np.random.default_rng(random_seed), tables)
+        return collector.results()
+    random = compute() if not stored else store.cached(
+        KIND, {"tables": tables, "seed": seed}, code=CODE, compute=compute,
+        dump=_stored.dumps, load=functools.partial(_stored.loads, names=set(CHECKS),
+                                                   checks=CHECKS))
+    if log is not None:
+        log(f"  checks  {time.perf_counter() - began:6.2f} s  {tables} random tables")
+    return out + random
+
+
+def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_states, rng, log):
+    began = time.perf_counter()
     numeric = ne.NumericChain.of(chain, {s: sp.sympify(v) for s, v in values.items()})
     n = chain.dof
     at = {s: sp.sympify(v) for s, v in values.items()}
@@ -142,3 +184,95 @@ def _solution_errors(cost: CostDefinition, numeric: ne.NumericChain, q, qd, pdd,
                                   s.torque)
     out["solution_value"] = compare(value, cost.value(qdd, M, h), cost_floor)
     return out
+
+
+def random_table(rng: np.random.Generator, n: int, convention: str) -> Chain:
+    """n joints of random types at right angles, exact random lengths (multiples of 1/8 up to
+    1), masses and full positive definite inertias, gravity −9.81 ẑ and a tool point."""
+    def r():
+        return sp.Rational(int(rng.integers(-8, 9)), 8)
+    angles = (0, sp.pi / 2, -sp.pi / 2, sp.pi)
+    joints = []
+    for _ in range(n):
+        A = sp.Matrix(3, 3, lambda i, j: r())
+        joints.append(Joint(type=("revolute", "prismatic")[int(rng.integers(2))], a=r(),
+                            alpha=angles[int(rng.integers(4))], d=r(),
+                            theta=angles[int(rng.integers(4))],
+                            mass=sp.Rational(int(rng.integers(1, 9)), 4),
+                            com=(r(), r(), r()), inertia=A * A.T / 4 + sp.eye(3) / 10))
+    return Chain(convention, tuple(joints), (0, 0, -sp.Rational(981, 100)), (r(), r(), r()))
+
+
+MAX_CONDITION = 100.0  # cond(J) of a random table's pose: far from singular
+# joints of the random tables, inclusive: a 6R table of full inertias has a C of 10⁵ operations
+# and takes seconds to derive and evaluate (tests/test_chain.py checks tables of 6 and 7)
+TABLE_JOINTS = (3, 5)
+
+
+def _regular_table(rng: np.random.Generator, convention: str):
+    """A random table and a pose where its tool point's J has full rank 3, well conditioned
+    (tables at right angles are often singular: parallel axes, aligned slides)."""
+    while True:
+        table = random_table(rng, int(rng.integers(TABLE_JOINTS[0], TABLE_JOINTS[1] + 1)),
+                             convention)
+        numeric = ne.NumericChain.of(table)
+        for _ in range(4):
+            q = rng.uniform(-2, 2, table.dof)
+            if np.linalg.cond(ne.geometric_jacobian(numeric, q)) < MAX_CONDITION:
+                return table, q, numeric
+
+
+def _random_table_checks(collector: Collector, rng: np.random.Generator, count: int) -> None:
+    for k in range(count):
+        convention = ("standard", "modified")[k % 2]
+        table, q, numeric = _regular_table(rng, convention)
+        n = table.dof
+        kinds = "".join("RP"[not j.revolute] for j in table.joints)
+        model = symbolic_chain.derive(table)
+        f = sp.lambdify([model.q, model.qd], [model.M, model.C, model.g, model.p, model.J,
+                                               model.Jdot_qd], "numpy")
+        qd, qdd = (rng.uniform(-2, 2, n) for _ in range(2))
+        pdd = rng.uniform(-3, 3, 3)
+        M, C, g, p, J, Jdot_qd = (np.array(x, dtype=float) for x in f(q, qd))
+        g, p, Jdot_qd = g.ravel(), p.ravel(), Jdot_qd.ravel()
+        s = _scales(numeric, q[None], qd[None], qdd[None])
+
+        def label(_, k=k, n=n, kinds=kinds, convention=convention, q=q, qd=qd, qdd=qdd):
+            return (f"random table {k} ({n} joints {kinds}, {convention} DH) at q={_fmt(q)}, "
+                    f"q̇={_fmt(qd)}, q̈={_fmt(qdd)}")
+        one = lambda a, b, floor: compare(a[None], b[None], floor)  # noqa: E731
+        for name, errors in {
+            "tool_position": one(p, ne.tool_position(numeric, q), s.L),
+            "newton_euler_M": one(M, ne.inertia_matrix(numeric, q), s.inertia),
+            "newton_euler_g": one(g, ne.gravity_torques(numeric, q), s.gravity),
+            "newton_euler_Cqd": one(C @ qd, ne.velocity_torques(numeric, q, qd),
+                                    s.inertia * s.w2),
+            "newton_euler_tau": one(M @ qdd + C @ qd + g,
+                                    ne.inverse_dynamics(numeric, q, qd, qdd), s.torque),
+            "drift_newton_euler": one(J @ qdd + Jdot_qd,
+                                      ne.tool_acceleration(numeric, q, qd, qdd), s.acceleration),
+        }.items():
+            collector.add(name, "random", errors, label)
+        state = State(q=_exact(q), qd=_exact(qd), p=_exact(p), J=_exact(J),
+                      Jdot_qd=_exact(Jdot_qd), M=_exact(M), C=_exact(C), g=_exact(g),
+                      h=_exact(C) * _exact(qd) + _exact(g))
+        try:
+            solved = solver.solve_many(TABLE_COSTS, state,
+                                       solver.task_rhs(state, _exact(pdd)))
+        except SOLVER_ERRORS as exc:  # a broken solver fails its checks, it does not crash
+            solved = exc
+        for c, cost in enumerate(TABLE_COSTS):
+            def tag(_, label=label, rule=cost.rule, pdd=pdd):
+                return f"cost '{rule}', p̈={_fmt(pdd)}, " + label(0)
+            if isinstance(solved, Exception) or solved[c] is None:
+                problem = solved if isinstance(solved, Exception) else ValueError("no solution")
+                measured = {name: _unusable(1, problem) for name in SOLUTION_CHECKS}
+            else:
+                sol = solved[c]
+                try:
+                    measured = _solution_errors(CostDefinition(cost.rule, cost.rule), numeric,
+                                                q, qd, pdd, sol, {}, rng)
+                except (ValueError, IndexError, np.linalg.LinAlgError) as exc:
+                    measured = {name: _unusable(1, exc) for name in SOLUTION_CHECKS}
+            for name, errors in measured.items():
+                collector.add(name, "random", errors, tag)

@@ -79,6 +79,8 @@ CHECKS: dict[str, Check] = {
     "drift_fd": Check("J̇q̇ vs central difference of J(q + t q̇) q̇ at t = 0", DIFFERENCE, "L w²",
                       FIRST_STEP, "t = ε^(1/3) max(1, ‖q‖∞) / max(1, ‖q̇‖∞), so each q_j moves "
                       "by at most ε^(1/3) max(1, ‖q‖∞)"),
+    "drift_newton_euler": Check("J q̈ + J̇q̇ vs the tool's acceleration in the Newton–Euler "
+                                "forward pass", EXACT, "L w²"),
     "newton_euler_tau": Check("Newton–Euler τ(q, q̇, q̈) vs M q̈ + C q̇ + g", EXACT,
                               "m L (L w² + G)"),
     "newton_euler_M": Check("M vs Newton–Euler τ for unit q̈ (q̇ = 0, gravity off), column by "
