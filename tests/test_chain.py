@@ -83,6 +83,33 @@ def test_the_model_of_a_table_of_up_to_seven_joints_is_the_newton_euler_dynamics
         _agrees_with_newton_euler(_random_chain(rng, n, convention, RIGHT_ANGLES), rng, 2)
 
 
+AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (0, -1, 0), (sp.Rational(3, 5), sp.Rational(4, 5), 0),
+        (0, sp.Rational(-12, 13), sp.Rational(5, 13))]
+
+
+def _random_urdf_chain(rng: random.Random, n: int) -> Chain:
+    """A URDF-style chain: each joint's origin (x, y, z, roll, pitch, yaw) and unit axis at
+    random, the links' inertial parameters as _random_chain's."""
+    table = _random_chain(rng, n, "urdf", RIGHT_ANGLES)
+    joints = tuple(dataclasses.replace(
+        j, a=0, alpha=0, d=0, theta=0,
+        origins=tuple((*(sp.Rational(rng.randint(-8, 8), 8) for _ in range(3)),
+                       *(rng.choice([*RIGHT_ANGLES, sp.pi / 3]) for _ in range(3)))
+                      for _ in range(rng.randint(1, 2))),
+        axis=rng.choice(AXES)) for j in table.joints)
+    return dataclasses.replace(table, joints=joints)
+
+
+@pytest.mark.parametrize("n", range(2, 6))
+def test_the_model_of_a_urdf_chain_is_the_newton_euler_dynamics(n):
+    """Joints placed by origins with roll, pitch and yaw, turning about or sliding along axes
+    that are not the frame's z (Rodrigues in the model, the matrix exponential's closed form
+    in the recursion)."""
+    rng = random.Random(f"urdf{n}")
+    for _ in range(2):
+        _agrees_with_newton_euler(_random_urdf_chain(rng, n), rng, 2)
+
+
 def test_both_sides_see_a_prismatic_joint_and_a_revolute_one():
     """The random arms above mix the two types in both conventions."""
     seen = set()
@@ -288,3 +315,116 @@ def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():
     assert d.solutions["joint"].qdd != d.solutions["inertia"].qdd
     J = np.array(st.J.xreplace(a.values).evalf(), dtype=float)
     assert condition_number(st, a.values) == pytest.approx(np.linalg.cond(J), rel=1e-12)
+
+
+# --- a URDF file ------------------------------------------------------------------------------
+
+TABLE_ROWS = [  # modified DH: type, a_{i-1}, alpha_{i-1}, d_i, theta_i, mass, com, inertia diagonal
+    ("revolute", "0", "0", "0.5", "0", "2", "0 0 -0.25", ("0.04", "0.04", "0.01")),
+    ("revolute", "0", "pi/2", "0", "0", "1.5", "0.25 0 0", ("0.01", "0.03", "0.03")),
+    ("prismatic", "0.5", "-pi/2", "0", "pi/2", "1", "0 0 -0.125", ("0.02", "0.02", "0.005")),
+    ("revolute", "0", "pi/2", "0", "0", "0.5", "0.125 0 0", ("0.01", "0.02", "0.02")),
+]
+RADIANS = {"0": "0", "pi/2": "1.5707963267948966", "-pi/2": "-1.5707963267948966"}
+
+
+def _table_yaml() -> str:
+    joints = "".join(
+        f"    - {{type: {t}, a: {a}, alpha: {al}, d: {d}, theta: {th}, mass: {m}, "
+        f"com: [{', '.join(c.split())}], inertia: [[{i[0]}, 0, 0], [0, {i[1]}, 0], "
+        f"[0, 0, {i[2]}]]}}\n" for t, a, al, d, th, m, c, i in TABLE_ROWS)
+    return ("parameters:\n  g: {value: 9.81}\nrobot:\n  dh: modified\n  gravity: [0, 0, -g]\n"
+            f"  tool: [1/4, 0, 0]\n  joints:\n{joints}" + _STATE)
+
+
+_STATE = ("state:\n  q: [pi/6, pi/4, 1/3, -pi/3]\n  qd: [1/2, -1, 1/4, 1]\n"
+          "task:\n  pdd: [1/2, 0, -1]\n")
+
+
+def _urdf(angle) -> str:
+    """The table as URDF: each row's a and α a fixed joint to a massless link, then the
+    moving joint at (0, 0, d) turned by θ about z, about or along z."""
+    parts = ['<robot name="table">', '<link name="base"/>']
+    parent = "base"
+    for k, (t, a, al, d, th, m, c, i) in enumerate(TABLE_ROWS, 1):
+        parts += [f'<link name="pre{k}"/>',
+                  f'<joint name="fixed{k}" type="fixed"><parent link="{parent}"/>'
+                  f'<child link="pre{k}"/><origin xyz="{a} 0 0" rpy="{angle(al)} 0 0"/></joint>',
+                  f'<link name="link{k}"><inertial><origin xyz="{c}" rpy="0 0 0"/>'
+                  f'<mass value="{m}"/><inertia ixx="{i[0]}" ixy="0" ixz="0" iyy="{i[1]}" '
+                  f'iyz="0" izz="{i[2]}"/></inertial></link>',
+                  f'<joint name="j{k}" type="{"continuous" if t == "revolute" else t}">'
+                  f'<parent link="pre{k}"/><child link="link{k}"/>'
+                  f'<origin xyz="0 0 {d}" rpy="0 0 {angle(th)}"/><axis xyz="0 0 1"/></joint>']
+        parent = f"link{k}"
+    return "\n".join(parts + ["</robot>"])
+
+
+def test_a_urdf_and_its_dh_table_give_the_same_model_and_solutions(tmp_path):
+    """M, C, g, p and J of the URDF's chain at random states, and q̈ and τ of every cost at
+    the assignment's state, exactly, as the table's: the URDF writes π/2 as the double
+    nearest to it, which is read as π/2."""
+    (tmp_path / "table.yaml").write_text(_table_yaml())
+    (tmp_path / "arm.urdf").write_text(_urdf(lambda x: RADIANS[x]))
+    (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
+                                        "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n"
+                                        "  tool: [1/4, 0, 0]\n" + _STATE)
+    table, urdf = (derivation(load(tmp_path / f"{name}.yaml", tables=True))
+                   for name in ("table", "urdf"))
+    assert urdf.assignment.robot.convention == "urdf" and urdf.model.dof == 4
+    rng = random.Random(0)
+    values = table.assignment.values
+    for _ in range(3):
+        at = {x: rng.uniform(-2, 2) for x in (*table.model.q, *table.model.qd)}
+        for name in ("M", "g", "C", "p", "J"):
+            a, b = (np.array(getattr(d.model, name).xreplace(values).xreplace(at).evalf(),
+                             dtype=float) for d in (table, urdf))
+            assert np.allclose(a, b, atol=1e-12), name
+    assert set(table.solutions) == set(urdf.solutions) == {"joint", "inertia", "torque"}
+    for cid in table.solutions:
+        for part in ("qdd", "tau"):
+            a, b = (getattr(d.solutions[cid], part) for d in (table, urdf))
+            assert (a - b).applyfunc(sp.expand) == sp.zeros(4, 1), (cid, part)
+
+
+def test_a_number_of_a_urdf_is_a_number(tmp_path):
+    """URDF holds numbers: an expression such as pi/2 (xacro's, before xacro ran) is refused,
+    saying where."""
+    (tmp_path / "arm.urdf").write_text(_urdf(lambda x: x))
+    (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
+                                        "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n" + _STATE)
+    with pytest.raises(InputError) as caught:
+        load(tmp_path / "urdf.yaml", tables=True)
+    assert caught.value.key == "robot.urdf" and "<origin> of 'fixed2' rpy: not numbers: 'pi/2 0 0'" in caught.value.message
+
+
+@pytest.mark.parametrize("text, words", [
+    ('<!DOCTYPE r [<!ENTITY a "aaaa">]><robot name="r"/>', "DOCTYPE"),
+    ("<robot name='r'><link name='a'/>", "not XML"),
+    ("<arm/>", "not <robot>"),
+    ("<robot><link name='a'/><link name='b'/><link name='c'/>"
+     "<joint name='j' type='revolute'><parent link='a'/><child link='b'/></joint>"
+     "<joint name='k' type='revolute'><parent link='a'/><child link='c'/></joint></robot>",
+     "a tree, not a serial chain"),
+    ("<robot><link name='a'/><link name='b'/>"
+     "<joint name='j' type='floating'><parent link='a'/><child link='b'/></joint></robot>",
+     "of type 'floating'"),
+    ("<robot><link name='a'/><link name='b'/>"
+     "<joint name='j' type='revolute'><parent link='a'/><child link='b'/></joint></robot>",
+     "a moving link without mass"),
+])
+def test_a_urdf_that_is_not_one_serial_chain_is_named(tmp_path, text, words):
+    (tmp_path / "arm.urdf").write_text(text)
+    (tmp_path / "urdf.yaml").write_text("parameters: {}\nrobot:\n  urdf: arm.urdf\n" + _STATE)
+    with pytest.raises(InputError) as caught:
+        load(tmp_path / "urdf.yaml", tables=True)
+    assert caught.value.key == "robot.urdf" and words in caught.value.message, caught.value
+    assert caught.value.accepted
+
+
+def test_a_urdf_outside_the_assignments_folder_is_not_read(tmp_path):
+    (tmp_path / "urdf.yaml").write_text("parameters: {}\nrobot:\n  urdf: ../arm.urdf\n"
+                                        + _STATE)
+    with pytest.raises(InputError) as caught:
+        load(tmp_path / "urdf.yaml", tables=True)
+    assert caught.value.key == "robot.urdf" and "not a file beside" in caught.value.message

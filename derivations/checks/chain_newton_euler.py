@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 
 from ..spec.chain import Chain
 
@@ -45,11 +46,19 @@ class NumericChain:
     gravity: np.ndarray    # (3,)
     tool: np.ndarray       # (3,) in frame n
 
+    origins: list | None = None        # per joint, its (k, 6) x, y, z, roll, pitch, yaw: URDF
+    axis: np.ndarray | None = None     # (n, 3) unit axes in the joints' frames
+
     @classmethod
     def of(cls, chain: Chain, values: dict | None = None) -> "NumericChain":
-        at = (lambda e: float(e.xreplace(values))) if values else float  # noqa: E731
+        at = (lambda e: float(sp.sympify(e).xreplace(values))) if values else \
+            (lambda e: float(sp.sympify(e)))  # noqa: E731
         js = chain.joints
+        urdf = chain.convention == "urdf"
         return cls(standard=chain.convention == "standard",
+                   origins=[np.array([[at(x) for x in o] for o in j.origins]).reshape(-1, 6)
+                            for j in js] if urdf else None,
+                   axis=np.array([[at(x) for x in j.axis] for j in js]) if urdf else None,
                    revolute=np.array([j.revolute for j in js]),
                    a=np.array([at(j.a) for j in js]), alpha=np.array([at(j.alpha) for j in js]),
                    d=np.array([at(j.d) for j in js]), theta=np.array([at(j.theta) for j in js]),
@@ -83,6 +92,20 @@ def transforms(chain: NumericChain, q: np.ndarray) -> list[np.ndarray]:
     """⁰Tᵢ, i = 0 … n."""
     T = [np.eye(4)]
     for i in range(chain.dof):
+        if chain.origins is not None:  # URDF: the joint's origins, then its motion
+            u = chain.axis[i]
+            place = np.eye(4)
+            for x, y, z, roll, pitch, yaw in chain.origins[i]:
+                place = place @ _move(0, x) @ _move(1, y) @ _move(2, z) @ _rot(2, yaw) \
+                    @ _rot(1, pitch) @ _rot(0, roll)
+            motion = np.eye(4)
+            if chain.revolute[i]:  # Rodrigues
+                K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+                motion[:3, :3] = np.eye(3) + np.sin(q[i]) * K + (1 - np.cos(q[i])) * K @ K
+            else:
+                motion[:3, 3] = q[i] * u
+            T.append(T[-1] @ place @ motion)
+            continue
         theta = chain.theta[i] + (q[i] if chain.revolute[i] else 0.0)
         d = chain.d[i] + (0.0 if chain.revolute[i] else q[i])
         if chain.standard:
@@ -95,6 +118,9 @@ def transforms(chain: NumericChain, q: np.ndarray) -> list[np.ndarray]:
 
 def _axes(chain: NumericChain, T: list[np.ndarray]) -> tuple[list, list]:
     """Joint i's axis z_i and point P_i, base frame."""
+    if chain.axis is not None:  # URDF: the axis in frame i, through frame i's origin
+        return ([T[i + 1][:3, :3] @ chain.axis[i] for i in range(chain.dof)],
+                [T[i + 1][:3, 3] for i in range(chain.dof)])
     k = 0 if chain.standard else 1
     return [T[i + k][:3, 2] for i in range(chain.dof)], [T[i + k][:3, 3] for i in range(chain.dof)]
 

@@ -134,7 +134,8 @@ SCHEMA: dict[str, Any] = {
                                                 "additionalProperties": ENTRY}}}},
             {"type": "object", "required": ["dof", "gravity", "dh", "tool", "joints"],
              "properties": {"dof": {"type": "integer", "minimum": 3, "maximum": MAX_DOF},
-                            "gravity": THREE, "dh": {"enum": ["standard", "modified"]},
+                            "gravity": THREE,
+                            "dh": {"enum": ["standard", "modified", "urdf"]},
                             "tool": THREE,
                             "joints": {"type": "array", "minItems": 3, "maxItems": MAX_DOF,
                                        "items": {"type": "object",
@@ -147,7 +148,13 @@ SCHEMA: dict[str, Any] = {
                                                      **{k: ENTRY for k in (
                                                          "a", "alpha", "d", "theta",
                                                          "mass")},
-                                                     "com": THREE, "inertia": MATRIX}}}}}]},
+                                                     "com": THREE, "inertia": MATRIX,
+                                                     "origins": {
+                                                         "type": "array", "maxItems": 100,
+                                                         "items": {
+                                                             "type": "array", "items": ENTRY,
+                                                             "minItems": 6, "maxItems": 6}},
+                                                     "axis": THREE}}}}}]},
         "geometry": {"oneOf": [{"type": "null"},
                                {"type": "object", "required": ["joints", "coms"],
                                 "properties": {"joints": POINTS, "coms": POINTS}}]},

@@ -219,12 +219,17 @@ def robot(arm, values: dict) -> dict[str, Any]:
     """The arm as the assignment gives it: its links (planar), or its DH table."""
     out = {"dof": arm.dof, "gravity": vector(sp.Matrix(arm.gravity), values)}
     if isinstance(arm, Chain):
+        urdf = arm.convention == "urdf"  # placed by origins and axes, not by a DH row
         return out | {"dh": arm.convention, "tool": vector(sp.Matrix(arm.tool), values),
                       "joints": [{"type": j.type,
                                   **{k: entry(sp.sympify(getattr(j, k)), values)
                                      for k in ("a", "alpha", "d", "theta", "mass")},
                                   "com": vector(sp.Matrix(j.com), values),
-                                  "inertia": matrix(j.inertia, values)} for j in arm.joints]}
+                                  "inertia": matrix(j.inertia, values),
+                                  **({"origins": [vector(sp.Matrix(o), values)
+                                                  for o in j.origins],
+                                      "axis": vector(sp.Matrix(j.axis), values)}
+                                     if urdf else {})} for j in arm.joints]}
     return out | {"links": [{k: entry(getattr(link, k), values)
                              for k in ("length", "mass", "com", "inertia")}
                             for link in arm.links]}

@@ -235,9 +235,10 @@ def load(path: str | Path, *, tables: bool = False) -> Assignment:
     values = {p.symbol: p.value for p in parameters.values() if p.value is not None}
     r.values = values
 
-    if isinstance(top["robot"], dict) and ("dh" in top["robot"] or "joints" in top["robot"]):
+    if isinstance(top["robot"], dict) and {"dh", "joints", "urdf"} & set(top["robot"]):
         if not tables:
-            raise r.fail("robot.dh" if "dh" in top["robot"] else "robot.joints",
+            raise r.fail("robot.urdf" if "urdf" in top["robot"] else
+                         "robot.dh" if "dh" in top["robot"] else "robot.joints",
                          "an arm given as a DH table has its results.json (`python -m "
                          "derivations results`), but not yet this command's outputs (its "
                          "figures, report, code, handout, variants or claims)",

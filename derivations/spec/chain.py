@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..errors import InputError
+
 CONVENTIONS = ("standard", "modified")
 JOINT_TYPES = ("revolute", "prismatic")
 
@@ -33,6 +35,12 @@ class Joint:
     mass: sp.Expr
     com: tuple[sp.Expr, sp.Expr, sp.Expr]    # in the axes of frame i
     inertia: sp.Matrix   # 3x3 about the centre of mass, in the axes of frame i
+    # a URDF joint (convention "urdf"; a, alpha, d, theta are then 0): frame i is its parent's
+    # frame moved by each origin in turn, Trans(x, y, z) Rot_z(yaw) Rot_y(pitch) Rot_x(roll)
+    # (the fixed joints before it, then its own), then turned about or slid along the unit
+    # `axis` (in frame i) by q_i
+    origins: tuple[tuple[sp.Expr, ...], ...] = ()   # each x, y, z, roll, pitch, yaw
+    axis: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.Integer(0), sp.Integer(0), sp.Integer(1))
 
     @property
     def revolute(self) -> bool:
@@ -41,7 +49,7 @@ class Joint:
 
 @dataclass(frozen=True)
 class Chain:
-    convention: str                            # "standard" | "modified"
+    convention: str                            # "standard" | "modified" | "urdf"
     joints: tuple[Joint, ...]
     gravity: tuple[sp.Expr, sp.Expr, sp.Expr]  # the gravitational acceleration, base frame
     tool: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.Integer(0),) * 3  # in frame n
@@ -76,6 +84,8 @@ INERTIA_ACCEPTED = ("a 3x3 symmetric matrix about the centre of mass in the link
 def read(r, data: dict, positive) -> Chain:
     """The chain of `robot` (r: the assignment's reader, for typed values and errors that name
     the file, key and line; positive(expr): whether an expression is > 0 at the values)."""
+    if isinstance(data, dict) and "urdf" in data:
+        return _from_urdf(r, data)
     spec = r.mapping(data, "robot", ROBOT_KEYS, {"dh", "joints", "gravity"})
     convention = spec["dh"]
     if convention not in CONVENTIONS:
@@ -143,3 +153,30 @@ def _inertia(r, data, key: str, mass, positive) -> sp.Matrix:
     if not (I - I.T).is_zero_matrix:
         raise r.fail(key, "the inertia matrix is not symmetric", accepted=INERTIA_ACCEPTED)
     return I
+
+
+URDF_KEYS = {"urdf", "gravity", "tool"}
+EARTH = (sp.Integer(0), sp.Integer(0), -sp.Rational(981, 100))
+
+
+def _from_urdf(r, data: dict) -> Chain:
+    """robot: {urdf: FILE, gravity, tool}: FILE beside the assignment (a relative path that
+    stays in its folder), gravity −9.81 ẑ and the last link's origin by default."""
+    from pathlib import Path, PurePosixPath
+
+    from . import urdf
+    spec = r.mapping(data, "robot", URDF_KEYS, {"urdf"})
+    name = r.text(spec["urdf"], "robot.urdf")
+    relative = PurePosixPath(name)
+    if relative.is_absolute() or ".." in relative.parts or not relative.parts:
+        raise r.fail("robot.urdf", f"{name!r} is not a file beside the assignment",
+                     accepted="a path relative to the assignment's folder, inside it")
+    gravity = (r.vector(spec["gravity"], "robot.gravity", 3, "components (x, y, z)")
+               if "gravity" in spec else EARTH)
+    tool = (r.vector(spec["tool"], "robot.tool", 3, "coordinates in the last link's frame")
+            if "tool" in spec else (sp.Integer(0),) * 3)
+    try:
+        return urdf.read(Path(r.source).parent / relative, gravity=gravity, tool=tool,
+                         max_joints=MAX_JOINTS)
+    except InputError as exc:
+        raise r.fail("robot.urdf", f"{exc.file}: {exc.message}", exc.accepted) from None

@@ -49,7 +49,8 @@ class _Algebra:
             else:
                 variables.append(q[i])
         for joint in chain.joints:
-            for angle in (joint.alpha, joint.theta):
+            for angle in (joint.alpha, joint.theta, *(o[k] for o in joint.origins
+                                                      for k in (3, 4, 5))):
                 self._angle(sp.sympify(angle), variables)
         self._irrational: dict = {}
         for e in _constants(chain):
@@ -142,7 +143,8 @@ def _constants(chain: Chain) -> list[sp.Expr]:
     """What the table holds besides its angles."""
     out = [*chain.gravity, *chain.tool]
     for j in chain.joints:
-        out += [j.a, j.d, j.mass, *j.com, *j.inertia]
+        out += [j.a, j.d, j.mass, *j.com, *j.inertia, *j.axis,
+                *(o[k] for o in j.origins for k in (0, 1, 2))]
     return [sp.sympify(e) for e in out]
 
 
@@ -160,8 +162,46 @@ def _matmul(A, B, algebra: _Algebra):
              for j in range(len(B[0]))] for i in range(len(A))]
 
 
+def _rotation(algebra: _Algebra, axis: int, angle) -> list:
+    """Rot about the frame's x, y or z axis by a constant angle, 4x4."""
+    c, s = algebra.angle(angle)
+    zero, one = algebra.ring.zero, algebra.ring.one
+    T = [[one if r == k else zero for k in range(4)] for r in range(4)]
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    T[i][i], T[i][j], T[j][i], T[j][j] = c, -s, s, c
+    return T
+
+
+def _urdf_transform(algebra: _Algebra, joint: Joint, i: int):
+    """Trans(xyz) Rot_z(yaw) Rot_y(pitch) Rot_x(roll), then the joint's motion by q_i about
+    or along its unit axis u: R = c I + (1 − c) u uᵀ + s [u]× (Rodrigues), or Trans(q_i u)."""
+    R, zero, one = algebra.of, algebra.ring.zero, algebra.ring.one
+    steps = []
+    for x, y, z, roll, pitch, yaw in joint.origins:
+        place = [[one if r == k else zero for k in range(4)] for r in range(4)]
+        for r, v in enumerate((x, y, z)):
+            place[r][3] = R(v)
+        steps += [place, _rotation(algebra, 2, yaw), _rotation(algebra, 1, pitch),
+                  _rotation(algebra, 0, roll)]
+    u = [R(v) for v in joint.axis]
+    motion = [[one if r == k else zero for k in range(4)] for r in range(4)]
+    if joint.revolute:
+        c, s_ = algebra.c[i], algebra.s[i]
+        cross = [[zero, -u[2], u[1]], [u[2], zero, -u[0]], [-u[1], u[0], zero]]
+        for r in range(3):
+            for k in range(3):
+                motion[r][k] = algebra.reduced((one - c) * u[r] * u[k] + s_ * cross[r][k]
+                                               + (c if r == k else zero))
+    else:
+        for r in range(3):
+            motion[r][3] = algebra.slide[i] * u[r]
+    return reduce(lambda A, B: _matmul(A, B, algebra), [*steps, motion])
+
+
 def _transform(algebra: _Algebra, joint: Joint, i: int, convention: str):
     """ⁱ⁻¹Tᵢ as 4x4 ring elements."""
+    if convention == "urdf":
+        return _urdf_transform(algebra, joint, i)
     R = algebra.of
     c0, s0 = algebra.angle(joint.theta)
     if joint.revolute:  # cos(θ0 + q) and sin(θ0 + q) by the angle sum
@@ -196,7 +236,11 @@ def derive(chain: Chain) -> Model:
     for i, joint in enumerate(chain.joints):
         T.append(_matmul(T[-1], _transform(A, joint, i, chain.convention), A))
     k = 0 if chain.convention == "standard" else 1
-    axes = [[T[i + k][r][2] for r in range(3)] for i in range(n)]
+    if chain.convention == "urdf":  # the axis u_i in frame i, turned into the base frame
+        axes = [[A.reduced(sum((T[i + 1][r][c] * R(chain.joints[i].axis[c]) for c in range(3)),
+                               zero)) for r in range(3)] for i in range(n)]
+    else:
+        axes = [[T[i + k][r][2] for r in range(3)] for i in range(n)]
 
     def point(frame, local):  # frame's origin + its rotation times `local` (ring elements)
         return [A.reduced(frame[r][3] + sum((frame[r][c] * local[c] for c in range(3)), zero))
