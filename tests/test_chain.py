@@ -428,3 +428,30 @@ def test_a_urdf_outside_the_assignments_folder_is_not_read(tmp_path):
     with pytest.raises(InputError) as caught:
         load(tmp_path / "urdf.yaml", tables=True)
     assert caught.value.key == "robot.urdf" and "not a file beside" in caught.value.message
+
+
+def test_a_urdf_of_rounded_angles_is_solved_in_decimals(tmp_path, monkeypatch):
+    """1.5708 is not π/2: its cosine and sine are numbers of their own, and each cost is
+    given in certain decimals, close to the table's exact solution (the angles differ by
+    4e-6). The inertia cost's exact task system is past SYSTEM_TERMS as soon as it is formed:
+    its determinant (half a minute) is never taken."""
+    (tmp_path / "table.yaml").write_text(_table_yaml())
+    (tmp_path / "arm.urdf").write_text(_urdf(lambda x: {"0": "0", "pi/2": "1.5708",
+                                                        "-pi/2": "-1.5708"}[x]))
+    (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
+                                        "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n"
+                                        "  tool: [1/4, 0, 0]\n" + _STATE)
+    table, urdf = (derivation(load(tmp_path / f"{name}.yaml", tables=True))
+                   for name in ("table", "urdf"))
+    for cid, s in urdf.solutions.items():
+        assert s.method == "decimals", (cid, s.method)
+        exact = [float(x.xreplace(table.assignment.values)) for x in table.solutions[cid].qdd]
+        assert np.allclose([float(x) for x in s.qdd], exact, atol=1e-3), cid
+    from derivations.symbolic import solutions
+
+    def formed(*args):
+        raise AssertionError("the determinant of a task system past SYSTEM_TERMS was formed")
+    monkeypatch.setattr(solutions, "_det", formed)
+    inertia = next(c for c in urdf.assignment.costs if c.id == "inertia")
+    b = solutions.task_rhs(urdf.state, urdf.assignment.pdd)
+    assert solutions._solve_many([inertia], urdf.state, b) == [None]

@@ -148,6 +148,7 @@ TIDY_TERMS = 200  # polynomial terms of a solution entry past which `tidy` is no
 # any numerator is formed: 91 for the torque cost of a three-link arm in l1..l3, m1..m3, g;
 # about 200 for a four-link arm's joint cost in l1..l4 (whose numerators then take seconds).
 DENOMINATOR_TERMS = 150
+SYSTEM_TERMS = 10 * DENOMINATOR_TERMS  # a 3×3 task system's terms (four-joint tables: ≤ 104)
 TERM_BUDGET = 3000  # polynomial terms in a solution's numerators and denominator
 DIGITS = 30  # significant digits of a solution where the pose's sines are transcendental
 WORKING_DIGITS = 40  # digits the state is first rounded to for it (doubled while too few agree)
@@ -377,6 +378,7 @@ class _Problem:
             y = _mat(K, Minv, self.h)                          # M⁻¹h = y/dm
             Winv, dw = _inverse(K, W)
             T = _mat(K, _transpose(Y), _mat(K, Winv, Y))       # G W⁻¹ Gᵀ = T/(dm² dw)
+            self._system_bounded(T)
             D = _det(K, T)
             self._bounded(K.mul(dm, D), D)                     # q̈ over dm D, τ over D
             rhs = _add(_scale(K, b, dm), _mat(K, J, y))        # (dm b + J y)/dm = b + J M⁻¹ h
@@ -391,6 +393,7 @@ class _Problem:
             Hinv, dh = self.Minv() if cost.rule == "inertia" else _inverse(K, W)
             X = _mat(K, Hinv, JT)                              # H⁻¹Jᵀ = X/dh
             S = _mat(K, J, X)                                  # J H⁻¹ Jᵀ = S/dh
+            self._system_bounded(S)
             D = _det(K, S)
             self._bounded(D, D)                                # q̈ and τ over D
             c = _mat(K, _adj(K, S), b)
@@ -412,6 +415,15 @@ class _Problem:
                 (W_sym, sp.zeros(n, 1)))
         return Solution(cost=cost, W=W_sym, H=H, f=f, qdd=column("qdd"),
                         tau=column("tau"), lam=column("lam"), value=column("value")[0])
+
+    def _system_bounded(self, S) -> None:
+        """TooLarge if a task system of three rows (a point in space) holds more than
+        SYSTEM_TERMS polynomial terms: its determinant, a product of three of them per term,
+        would take minutes to form and be past DENOMINATOR_TERMS (a URDF's cos 1.5708 as a
+        free generator: 6387 terms, 31 s). The planar systems, 2×2, are formed and judged by
+        their determinant alone."""
+        if len(S) >= 3 and sum(len(x) for row in S for x in row) > SYSTEM_TERMS:
+            raise TooLarge
 
     def _bounded(self, *denominators) -> None:
         """TooLarge if a common denominator of q̈ or τ, made rational, is past
