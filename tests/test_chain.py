@@ -27,18 +27,21 @@ ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi / 3, sp.pi / 7]
 RIGHT_ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi]  # the textbooks' tables
 
 
-def _random_chain(rng: random.Random, n: int, convention: str, angles=ANGLES) -> Chain:
+def _random_chain(rng: random.Random, n: int, convention: str, angles=ANGLES,
+                  full: bool = True) -> Chain:
     """n joints of random types, lengths and offsets, masses and full (positive definite)
-    inertia matrices, every number exact."""
+    inertia matrices, or principal ones (`full=False`: a 6R arm of full inertias has a C of
+    10⁵ operations), every number exact."""
     def r():
         return sp.Rational(rng.randint(-8, 8), 8)
     joints = []
     for _ in range(n):
         A = sp.Matrix(3, 3, lambda i, j: r())
+        inertia = A * A.T / 4 + sp.eye(3) / 10
         joints.append(Joint(type=rng.choice(["revolute", "prismatic"]), a=r(),
                             alpha=rng.choice(angles), d=r(), theta=rng.choice(angles),
                             mass=sp.Rational(rng.randint(1, 8), 4), com=(r(), r(), r()),
-                            inertia=A * A.T / 4 + sp.eye(3) / 10))
+                            inertia=inertia if full else sp.diag(*inertia.diagonal())))
     return Chain(convention, tuple(joints), gravity=(r(), r(), -sp.Rational(981, 100)),
                  tool=(r(), r(), r()))
 
@@ -76,11 +79,12 @@ def test_the_model_of_a_table_is_the_newton_euler_dynamics(seed, convention):
 @pytest.mark.parametrize("n", range(2, 8))
 def test_the_model_of_a_table_of_up_to_seven_joints_is_the_newton_euler_dynamics(n, convention):
     """Random arms of n joints at right angles (as the textbooks' tables are), each type of
-    joint anywhere, at two states each: two of up to five joints, one of six or seven (a 6R
-    arm of full inertias has a C of 10⁵ operations)."""
+    joint anywhere, at two states each: two of up to five joints, one of six or seven with
+    principal inertias."""
     rng = random.Random(f"{convention}{n}")
     for _ in range(2 if n <= 5 else 1):
-        _agrees_with_newton_euler(_random_chain(rng, n, convention, RIGHT_ANGLES), rng, 2)
+        _agrees_with_newton_euler(_random_chain(rng, n, convention, RIGHT_ANGLES, full=n <= 5),
+                                  rng, 2)
 
 
 AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (0, -1, 0), (sp.Rational(3, 5), sp.Rational(4, 5), 0),
@@ -89,8 +93,8 @@ AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (0, -1, 0), (sp.Rational(3, 5), sp.Rati
 
 def _random_urdf_chain(rng: random.Random, n: int) -> Chain:
     """A URDF-style chain: each joint's origin (x, y, z, roll, pitch, yaw) and unit axis at
-    random, the links' inertial parameters as _random_chain's."""
-    table = _random_chain(rng, n, "urdf", RIGHT_ANGLES)
+    random, the links' inertial parameters as _random_chain's (principal ones past 4)."""
+    table = _random_chain(rng, n, "urdf", RIGHT_ANGLES, full=n <= 4)
     joints = tuple(dataclasses.replace(
         j, a=0, alpha=0, d=0, theta=0,
         origins=tuple((*(sp.Rational(rng.randint(-8, 8), 8) for _ in range(3)),
