@@ -79,15 +79,10 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
     numeric = ne.NumericChain.of(chain, {s: sp.sympify(v) for s, v in values.items()})
     n = chain.dof
     at = {s: sp.sympify(v) for s, v in values.items()}
-    quantities = [getattr(model, k).xreplace(at) for k in ("M", "C", "g", "p", "J", "Jdot_qd")]
-    f = sp.lambdify([model.q, model.qd], quantities, "numpy")
+    evaluate = Polynomials(model, at, numeric.revolute)
 
     def ev(Q, QD):  # the model at each row of Q, QD
-        rows = [[np.array(x, dtype=float) for x in f(qq, vv)] for qq, vv in zip(Q, QD)]
-        names = ("M", "C", "g", "p", "J", "Jdot_qd")
-        return {k: np.stack([r[i].reshape(r[i].shape[0], -1).squeeze(-1) if k in
-                             ("g", "p", "Jdot_qd") else r[i] for r in rows])
-                for i, k in enumerate(names)}
+        return evaluate(Q, QD)
     q0, qd0, pdd0 = (np.array([number(x, values) for x in v]) for v in (q, qd, pdd))
     Q = np.vstack([q0, rng.uniform(-np.pi, np.pi, (sampled_states, n))])
     for j in range(n):  # a prismatic joint's samples stay near its own extension
@@ -140,6 +135,52 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
         log(f"  checks  {time.perf_counter() - began:6.2f} s  the assignment's state and "
             f"{sampled_states} sampled states of its arm")
     return collector.results()
+
+
+class Polynomials:
+    """A chain's model evaluated in floating point at many states, as the polynomials in
+    cos q_i, sin q_i (a prismatic joint's q_i) and q̇_i that its entries are: each entry's
+    terms as an array of exponents and one of coefficients. lambdify compiles the entries to
+    Python instead, and a seven-joint arm's C is past what Python's compiler can nest."""
+
+    NAMES = ("M", "C", "g", "p", "J", "Jdot_qd")
+
+    def __init__(self, model: Model, values: dict, revolute):
+        q, qd = model.q, model.qd
+        self.revolute = np.asarray(revolute, bool)
+        self.symbols = [sp.Dummy(f"v{k}") for k in range(3 * len(q))]
+        c, s_, v = (self.symbols[k::3] for k in range(3))
+        to = {}
+        for i, r in enumerate(self.revolute):
+            to |= {sp.cos(q[i]): c[i], sp.sin(q[i]): s_[i]} if r else {q[i]: c[i]}
+            to[qd[i]] = v[i]
+        self.shapes, self.entries = {}, {}
+        for name in self.NAMES:
+            m = getattr(model, name).xreplace(values)
+            self.shapes[name] = m.shape
+            self.entries[name] = [self._terms(e.xreplace(to)) for e in m]
+
+    def _terms(self, e: sp.Expr):
+        poly = sp.Poly(sp.expand(e), *self.symbols)
+        monoms, coeffs = zip(*poly.terms()) if not poly.is_zero else ((), ())
+        return (np.array(monoms, dtype=float).reshape(-1, len(self.symbols)),
+                np.array([float(c) for c in coeffs], dtype=float))
+
+    def __call__(self, Q, QD) -> dict[str, np.ndarray]:
+        Q, QD = np.atleast_2d(Q), np.atleast_2d(QD)
+        X = np.empty((len(Q), len(self.symbols)))
+        X[:, 0::3] = np.where(self.revolute, np.cos(Q), Q)
+        X[:, 1::3] = np.where(self.revolute, np.sin(Q), 0.0)
+        X[:, 2::3] = QD
+        out = {}
+        for name in self.NAMES:
+            values = np.stack([(X[:, None, :] ** monoms[None]).prod(-1) @ coeffs
+                               if len(coeffs) else np.zeros(len(X))
+                               for monoms, coeffs in self.entries[name]], -1)
+            rows, cols = self.shapes[name]
+            out[name] = (values.reshape(len(X), rows) if cols == 1 else
+                         values.reshape(len(X), rows, cols))
+        return out
 
 
 def _scales(numeric: ne.NumericChain, Q, QD, QDD) -> Scales:
@@ -229,12 +270,10 @@ def _random_table_checks(collector: Collector, rng: np.random.Generator, count: 
         n = table.dof
         kinds = "".join("RP"[not j.revolute] for j in table.joints)
         model = symbolic_chain.derive(table)
-        f = sp.lambdify([model.q, model.qd], [model.M, model.C, model.g, model.p, model.J,
-                                               model.Jdot_qd], "numpy")
         qd, qdd = (rng.uniform(-2, 2, n) for _ in range(2))
         pdd = rng.uniform(-3, 3, 3)
-        M, C, g, p, J, Jdot_qd = (np.array(x, dtype=float) for x in f(q, qd))
-        g, p, Jdot_qd = g.ravel(), p.ravel(), Jdot_qd.ravel()
+        E = Polynomials(model, {}, numeric.revolute)(q, qd)
+        M, C, g, p, J, Jdot_qd = (E[k][0] for k in Polynomials.NAMES)
         s = _scales(numeric, q[None], qd[None], qdd[None])
 
         def label(_, k=k, n=n, kinds=kinds, convention=convention, q=q, qd=qd, qdd=qdd):
