@@ -259,17 +259,7 @@ def load(path: str | Path, *, tables: bool = False) -> Assignment:
     n = len(links)
     gravity = r.vector(robot_data["gravity"], "robot.gravity", 2, "components")
 
-    state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
-    q = r.vector(state["q"], "state.q", n, "joint angles (one per link)")
-    qd = r.vector(state["qd"], "state.qd", n, "joint velocities") if "qd" in state else (
-        (sp.Integer(0),) * n)
-    for key, vec in (("state.q", q), ("state.qd", qd)):
-        for i, v in enumerate(vec):
-            if v.free_symbols:
-                raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
-                             accepted="exact numbers such as -pi/4, 0.5 or 1/2")
-    task = r.mapping(top["task"], "task", {"pdd"}, {"pdd"})
-    pdd = r.vector(task["pdd"], "task.pdd", 2, "components (x, y)")
+    q, qd, pdd = _state_and_task(r, top, n, "joint angles (one per link)", 2, "(x, y)")
 
     costs = _costs(r, top.get("costs", list(BUILTIN_COSTS)), n, values)
     editions = _editions(r, top.get("editions", {}), parameters, costs)
@@ -291,14 +281,10 @@ def load(path: str | Path, *, tables: bool = False) -> Assignment:
                       trajectory=trajectory, variants=variants)
 
 
-def _spatial(r: _Reader, top: dict, name, title, course, description, parameters, values,
-             digest, source, lines) -> Assignment:
-    """An assignment whose robot is a DH table (spec.chain): the state, a 3-D task for the
-    tool point, the costs."""
-    robot = chain.read(r, top["robot"], lambda e: bool(_is_positive(e, values)))
-    n = robot.dof
+def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, axes: str):
+    """q, q̇ (numbers, n each; q̇ = 0 when absent) and the task's p̈ (`rows` components)."""
     state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
-    q = r.vector(state["q"], "state.q", n, "joint variables (one per joint)")
+    q = r.vector(state["q"], "state.q", n, variables)
     qd = r.vector(state["qd"], "state.qd", n, "joint velocities") if "qd" in state else (
         (sp.Integer(0),) * n)
     for key, vec in (("state.q", q), ("state.qd", qd)):
@@ -307,7 +293,17 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
                 raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
                              accepted="exact numbers such as -pi/4, 0.5 or 1/2")
     task = r.mapping(top["task"], "task", {"pdd"}, {"pdd"})
-    pdd = r.vector(task["pdd"], "task.pdd", 3, "components (x, y, z)")
+    return q, qd, r.vector(task["pdd"], "task.pdd", rows, f"components {axes}")
+
+
+def _spatial(r: _Reader, top: dict, name, title, course, description, parameters, values,
+             digest, source, lines) -> Assignment:
+    """An assignment whose robot is a DH table (spec.chain): the state, a 3-D task for the
+    tool point, the costs."""
+    robot = chain.read(r, top["robot"], lambda e: bool(_is_positive(e, values)))
+    n = robot.dof
+    q, qd, pdd = _state_and_task(r, top, n, "joint variables (one per joint)", 3,
+                                 "(x, y, z)")
     if n < 3:
         raise r.fail("robot.joints", f"{n} joints cannot give the tool point every "
                      "acceleration in space", accepted=f"3 to {chain.MAX_JOINTS} joints (more "
