@@ -19,6 +19,10 @@ terms:
   jacobian: {en: Jacobian, zh: 雅可比矩阵}
   drift: {en: drift, zh: 漂移项}
   end_effector: {en: end effector, zh: 末端执行器}
+  view_front: {en: "front (x–z)", zh: "主视图 (x–z)"}
+  view_side: {en: "side (y–z)", zh: "侧视图 (y–z)"}
+  view_top: {en: "top (x–y)", zh: "俯视图 (x–y)"}
+  view_iso: {en: isometric, zh: 等轴测图}
   centre_of_mass: {en: centre of mass, zh: 质心}
   joint: {en: joint, zh: 关节}
   multiplier: {en: Lagrange multiplier, zh: 拉格朗日乘子}
@@ -69,6 +73,10 @@ figures:
   joint: {en: joint, zh: 关节}
   centre_of_mass: {en: centre of mass, zh: 质心}
   end_effector: {en: end effector, zh: 末端执行器}
+  view_front: {en: "front (x–z)", zh: "主视图 (x–z)"}
+  view_side: {en: "side (y–z)", zh: "侧视图 (y–z)"}
+  view_top: {en: "top (x–y)", zh: "俯视图 (x–y)"}
+  view_iso: {en: isometric, zh: 等轴测图}
   time: {en: t (s), zh: 时间 t (s)}
   stopped: {en: stopped, zh: 停止}
   unresolved: {en: "below the integration's accuracy", zh: 低于积分精度}

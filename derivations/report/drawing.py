@@ -21,6 +21,7 @@ from typing import Any
 # kind -> (module in this package, function); each function takes (*args, path, **kwargs)
 KINDS = {
     "arm": ("figures", "arm_figure"),
+    "spatial_arm": ("spatial_figures", "spatial_arm_figure"),
     "bars": ("figures", "bars_figure"),
     "placeholder": ("figures", "placeholder_figure"),
     "joint_velocity": ("motion_figures", "joint_velocity_figure"),
@@ -41,9 +42,10 @@ class Job:
 def draw(job: Job) -> Path:
     """Write one figure. A job's `fonts` (font files) are fallbacks for the characters the
     figures' own font lacks, and a character no font has stops it (figures.fallback_fonts)."""
-    from . import figures, motion_figures  # matplotlib: only in the processes that draw
+    from importlib import import_module
+    from . import figures  # matplotlib: only in the processes that draw
     module, name = KINDS[job.kind]
-    function = getattr({"figures": figures, "motion_figures": motion_figures}[module], name)
+    function = getattr(import_module(f"{__package__}.{module}"), name)
     kwargs = {k: v for k, v in job.kwargs.items() if k != FONTS}
     with figures.fallback_fonts(job.kwargs.get(FONTS, ()), figure=job.path.name):
         return function(*job.args, job.path, **kwargs)

@@ -109,6 +109,13 @@ def arm_job(problem: dict[str, Any], folder: Path, edition: str = "en") -> Job:
     geometry = problem.get("geometry")
     pdd = [e["value"] for e in problem["state"]["pdd"]]
     gravity = [e["value"] for e in problem["robot"]["gravity"]]
+    if geometry and "path" in geometry and None not in pdd:  # a spatial arm: its four views
+        legend = {"joint": words["joint"], "com": words["centre_of_mass"],
+                  "end_effector": words["end_effector"]}
+        legend["views"] = {view: words[f"view_{view}"] for view in ("front", "side", "top", "iso")}
+        return Job("spatial_arm", (geometry["path"], geometry["joints"], geometry["coms"], pdd),
+                   file, {"gravity": tuple(gravity) if None not in gravity else (0.0, 0.0, -1.0),
+                          "labels": legend, **fonts})
     if geometry and None not in pdd:
         legend = {"joint": words["joint"], "com": words["centre_of_mass"],
                   "end_effector": words["end_effector"]}

@@ -40,6 +40,8 @@ MATRIX = {"type": "object", "required": ["latex", "shape", "entries"],
                                                "maxItems": MAX_DOF, "items": ENTRY}}}}
 POINTS = {"type": "array", "maxItems": MAX_DOF + 1,
           "items": {"type": "array", "minItems": 2, "maxItems": 2, "items": NUMBER}}
+POINTS_3D = {"type": "array", "maxItems": 2 * MAX_DOF + 2,  # a spatial arm's (serialise)
+             "items": {"type": "array", "minItems": 3, "maxItems": 3, "items": NUMBER}}
 MODEL_KEYS = ["p", "J", "Jdot_qd", "M", "C", "g"]
 NORM = {"type": "object", "required": ["value"], "properties": {"value": MAYBE_NUMBER}}
 STEPS = {"type": "object",
@@ -157,7 +159,12 @@ SCHEMA: dict[str, Any] = {
                                                      "axis": THREE}}}}}]},
         "geometry": {"oneOf": [{"type": "null"},
                                {"type": "object", "required": ["joints", "coms"],
-                                "properties": {"joints": POINTS, "coms": POINTS}}]},
+                                "additionalProperties": False,
+                                "properties": {"joints": POINTS, "coms": POINTS}},
+                               {"type": "object", "required": ["path", "joints", "coms"],
+                                "additionalProperties": False,
+                                "properties": {"path": POINTS_3D, "joints": POINTS_3D,
+                                               "coms": POINTS_3D}}]},
         "state": {"type": "object", "required": ["q", "qd", "pdd"],
                   "properties": {"q": VECTOR, "qd": VECTOR, "pdd": TASK}},
         "model": {"type": "object", "required": ["general", "at_state"],

@@ -71,7 +71,7 @@ def geometry(a) -> dict[str, Any] | None:
     values (for the arm figure), each coordinate the double nearest to its exact value."""
     values = a.values
     if isinstance(a.robot, Chain):
-        return None  # the figures of a spatial arm are not drawn yet
+        return _spatial_geometry(a)
     theta, x, y = sp.Integer(0), sp.Integer(0), sp.Integer(0)
     joints, coms = [[0.0, 0.0]], []
     for link, q in zip(a.robot.links, a.q):
@@ -85,6 +85,20 @@ def geometry(a) -> dict[str, Any] | None:
         coms.append(com)
         joints.append(joint)
     return {"joints": joints, "coms": coms}
+
+
+def _spatial_geometry(a) -> dict[str, Any] | None:
+    """A spatial arm's `path` (base, the corners of its links, the tool point), `joints` and
+    `coms` at the pose, in the base frame (symbolic.chain.points); None without values."""
+    from ..symbolic.chain import points
+    from ..symbolic.model import joint_symbols
+    pose = dict(zip(joint_symbols(a.robot.dof)[0], a.q))
+    out = {}
+    for key, where in points(a.robot).items():
+        out[key] = [[value(x.xreplace(pose), a.values) for x in point] for point in where]
+        if any(None in point for point in out[key]):
+            return None
+    return out
 
 
 def parameter_values(a) -> dict[str, float | None]:
@@ -237,13 +251,16 @@ def robot(arm, values: dict) -> dict[str, Any]:
 
 def extend(out: dict[str, Any], *, checks: list | None = None, claims: list | None = None,
            random_arms: int = 0, trajectory: dict | None = None,
-           notation: list | None = None) -> dict[str, Any]:
+           notation: list | None = None, random_links: tuple[int, int] | None = None
+           ) -> dict[str, Any]:
     """`out` with the checks, the judged claims (and the submission's notational slips) and
-    the motion summary, those given."""
+    the motion summary, those given; `random_links`: the fewest and most links (or joints) of
+    the random arms checked (default checks.suite.RANDOM_LINKS, the planar arms')."""
     if checks is not None:
         from ..checks.suite import RANDOM_LINKS
         out["checks"] = checks
-        out["check_sample"] = {"random_arms": random_arms, "random_links": list(RANDOM_LINKS),
+        out["check_sample"] = {"random_arms": random_arms,
+                               "random_links": list(random_links or RANDOM_LINKS),
                                "parameters_set_to_1": [p for p, v in out["parameters"].items()
                                                        if v is None]}
     if claims is not None:

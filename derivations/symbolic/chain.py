@@ -227,24 +227,60 @@ def _transform(algebra: _Algebra, joint: Joint, i: int, convention: str):
     return reduce(lambda A, B: _matmul(A, B, algebra), steps)
 
 
+def _frames(A: _Algebra, chain: Chain) -> list:
+    """⁰Tᵢ for i = 0 … n, 4x4 ring elements."""
+    T = [[[A.ring.one if r == k else A.ring.zero for k in range(4)] for r in range(4)]]
+    for i, joint in enumerate(chain.joints):
+        T.append(_matmul(T[-1], _transform(A, joint, i, chain.convention), A))
+    return T
+
+
+def _point(A: _Algebra, frame, local) -> list:
+    """frame's origin + its rotation times `local` (ring elements)."""
+    return [A.reduced(frame[r][3] + sum((frame[r][c] * local[c] for c in range(3)), A.ring.zero))
+            for r in range(3)]
+
+
+def points(chain: Chain) -> dict[str, list[list[sp.Expr]]]:
+    """Where the arm's parts are, in the base frame, as functions of q: `path` the corners of
+    the links from the base to the tool point (an offset d or a then the next frame: a DH row
+    moves along one axis and then the other), `joints` each joint's place, `coms` each link's
+    centre of mass, for the arm's figure."""
+    n = chain.dof
+    q, qd = joint_symbols(n)
+    A = _Algebra(chain, q, qd)
+    R = A.of
+    T = _frames(A, chain)
+    path = [_point(A, T[0], [A.ring.zero] * 3)]
+    for i, joint in enumerate(chain.joints):
+        if chain.convention != "urdf":
+            # standard: along z_{i-1} by d_i first; modified: along x_{i-1} by a_{i-1} first
+            d = R(joint.d) + (A.ring.zero if joint.revolute else A.slide[i])
+            first = [A.ring.zero, A.ring.zero, d] if chain.convention == "standard" else \
+                [R(joint.a), A.ring.zero, A.ring.zero]
+            path.append(_point(A, T[i], first))
+        path.append(_point(A, T[i + 1], [A.ring.zero] * 3))
+    path.append(_point(A, T[n], [R(x) for x in chain.tool]))
+    # joint i turns or slides about z_{i-1} (standard) or z_i (modified), at that frame's origin
+    at = 0 if chain.convention == "standard" else 1
+    joints = [_point(A, T[i + at], [A.ring.zero] * 3) for i in range(n)]
+    coms = [_point(A, T[i + 1], [R(x) for x in j.com]) for i, j in enumerate(chain.joints)]
+    return {key: [[A.expr(x) for x in p] for p in value]
+            for key, value in (("path", path), ("joints", joints), ("coms", coms))}
+
+
 def derive(chain: Chain) -> Model:
     n = chain.dof
     q, qd = joint_symbols(n)
     A = _Algebra(chain, q, qd)
     R, zero = A.of, A.ring.zero
-    T = [[[A.ring.one if r == k else zero for k in range(4)] for r in range(4)]]
-    for i, joint in enumerate(chain.joints):
-        T.append(_matmul(T[-1], _transform(A, joint, i, chain.convention), A))
+    T = _frames(A, chain)
     k = 0 if chain.convention == "standard" else 1
     if chain.convention == "urdf":  # the axis u_i in frame i, turned into the base frame
         axes = [[A.reduced(sum((T[i + 1][r][c] * R(chain.joints[i].axis[c]) for c in range(3)),
                                zero)) for r in range(3)] for i in range(n)]
     else:
         axes = [[T[i + k][r][2] for r in range(3)] for i in range(n)]
-
-    def point(frame, local):  # frame's origin + its rotation times `local` (ring elements)
-        return [A.reduced(frame[r][3] + sum((frame[r][c] * local[c] for c in range(3)), zero))
-                for r in range(3)]
 
     def jacobian(vector):
         return [[A.diff(x, j) for j in range(n)] for x in vector]
@@ -253,7 +289,7 @@ def derive(chain: Chain) -> Model:
     potential = zero
     for i, joint in enumerate(chain.joints):
         frame = T[i + 1]
-        c = point(frame, [R(x) for x in joint.com])
+        c = _point(A, frame, [R(x) for x in joint.com])
         Jv = jacobian(c)
         Jw = [[axes[j][r] if j <= i and A.revolute[j] else zero for j in range(n)]
               for r in range(3)]
@@ -272,7 +308,7 @@ def derive(chain: Chain) -> Model:
         for b in range(a):
             M[a][b] = M[b][a]
     dM = [[[A.diff(M[a][b], i) for b in range(n)] for a in range(n)] for i in range(n)]
-    tool = point(T[n], [R(x) for x in chain.tool])
+    tool = _point(A, T[n], [R(x) for x in chain.tool])
     J = jacobian(tool)
     ex = A.expr
     # J̇q̇ = Σ_k Σ_j ∂J_rj/∂q_k q̇_j q̇_k, and C_kj = Σ_i Γ_kji q̇_i (Christoffel symbols)
