@@ -179,12 +179,12 @@ def compute(assignment: Assignment, options: Options, *, digest: str | None = No
         # who wrote the submission and where it is: the report's title page says so
         submission = {"claims_file": str(options.claims), **claims_file.submission}
         log(f"claims  {time.perf_counter() - start:6.2f} s  {len(judged)} claims judged")
-    random_arms = max(options.random_cases, 0)
+    random_arms, random_links = max(options.random_cases, 0), None
     if isinstance(a.robot, Chain):  # one random table per TABLE_SHARE random arms
-        from .checks.chain_suite import TABLE_SHARE
-        random_arms //= TABLE_SHARE
+        from .checks.chain_suite import TABLE_JOINTS, TABLE_SHARE
+        random_arms, random_links = random_arms // TABLE_SHARE, TABLE_JOINTS
     data = extend(data, checks=checks, claims=judged, notation=notation,
-                  random_arms=random_arms, trajectory=motion)
+                  random_arms=random_arms, trajectory=motion, random_links=random_links)
     data["cost_order"] = [c.id for c in a.costs]  # the costs' letters, solved or not
     if submission is not None:
         data["submission"] = submission

@@ -356,7 +356,7 @@ def extract(submission: Path, assignment_path: Path, out: Path | None = None) ->
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"not UTF-8 text (byte {exc.start})", file=str(submission)) from None
-    d = derivation(load(assignment_path))
+    d = derivation(load(assignment_path, spatial=False))
     matches, formulas, unmatched, aliases = read_equations(text, Matcher(d), str(submission))
     folder = Path(out).parent if out is not None else Path.cwd()
     draft = render_draft(submission, raw, assignment_path, folder, matches, unmatched,

@@ -168,7 +168,7 @@ def results_only(assignment: Path, out: Path, options: Options = Options(), *,
     """Derive, simulate, check, judge: out/results.json (and trajectory.json), nothing else."""
     out = Path(out)
     check_target(out)
-    results = compute(load(assignment, tables=True), options,
+    results = compute(load(assignment), options,
                       digest=inputs_digest(Path(assignment), options), log=log)
     with writing(out), folder_lock(out):  # not while a report build swaps the folder
         check_target(out)
@@ -189,11 +189,6 @@ def report_only(results_path: Path, out: Path, report: ReportOptions = ReportOpt
     out = Path(out)
     check_target(out)
     results = read_results(Path(results_path))
-    if "joints" in results.data["robot"]:
-        raise InputError("the results of an arm given as a DH table: its report (figures, "
-                         "Markdown, PDF, HTML, LaTeX) is not built yet", file=str(results_path),
-                         key="robot.dh", accepted="the results.json of a planar arm "
-                                                  "(robot.links)")
     with writing(out), staging_folder(out) as folder:
         figures = Figures(folder / "figures")
         try:

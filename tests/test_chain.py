@@ -162,7 +162,7 @@ SPATIAL = ROOT / "tests" / "fixtures" / "spatial_four.yaml"
 
 
 def test_an_assignment_reads_a_dh_table_and_its_shorthands():
-    a = load(SPATIAL, tables=True)
+    a = load(SPATIAL)
     arm = a.robot
     assert arm.convention == "modified" and arm.dof == 4
     assert [j.type for j in arm.joints] == ["revolute", "revolute", "prismatic", "revolute"]
@@ -204,7 +204,7 @@ def test_results_of_a_dh_table_are_derived_solved_and_checked(tmp_path):
     random = {c["name"]: c["cases"] for c in data["checks"] if c["scope"] == "random"}
     assert random["newton_euler_M"] == 3 and random["kkt_residual"] == 9  # 3 costs each
     assert data["check_sample"]["random_arms"] == 3
-    d = derivation(load(SPATIAL, tables=True))
+    d = derivation(load(SPATIAL))
     a = d.assignment
     shown = [e["value"] for e in data["solutions"]["torque"]["tau"]]
     assert shown == [float(sp.N(e.xreplace(a.values), 30)) for e in d.solutions["torque"].tau]
@@ -212,7 +212,7 @@ def test_results_of_a_dh_table_are_derived_solved_and_checked(tmp_path):
 
 def test_a_wrong_model_of_a_table_fails_its_checks():
     """One inertia entry of M off by 1 % at every state, and C q̇ off: the checks say which."""
-    a = load(SPATIAL, tables=True)
+    a = load(SPATIAL)
     d = derivation(a)
     M = d.model.M.copy()
     M[1, 1] = M[1, 1] * sp.Rational(101, 100)
@@ -231,7 +231,7 @@ def test_a_wrong_derivation_fails_the_random_tables(monkeypatch):
     """The random tables are derived by symbolic.chain as the assignment is: a derivation
     that loses the links' rotational inertia fails them."""
     from derivations.checks import chain_suite
-    a = load(SPATIAL, tables=True)
+    a = load(SPATIAL)
     d = derivation(a)
     real = chain.derive
 
@@ -245,20 +245,6 @@ def test_a_wrong_derivation_fails_the_random_tables(monkeypatch):
     failed = {(r["name"], r["scope"]) for r in results if not r["passed"]}
     assert ("newton_euler_M", "random") in failed
     assert not any(scope == "assignment" for _, scope in failed)
-
-
-def test_commands_say_what_a_dh_table_does_not_have_yet(tmp_path):
-    """The report of such an arm, and the commands that would make it: one clear message,
-    exit 2, nothing written."""
-    run = _cli("build", SPATIAL, "--out", tmp_path / "out", "--random-cases", "-1")
-    assert run.returncode == 2
-    assert "robot.dh: an arm given as a DH table has its results.json" in run.stderr
-    assert not (tmp_path / "out").exists()
-    assert _cli("results", SPATIAL, "--out", tmp_path / "res", "--random-cases", "-1"
-                ).returncode == 0
-    run = _cli("report", tmp_path / "res" / "results.json", "--out", tmp_path / "report")
-    assert run.returncode == 2 and "its report (figures" in run.stderr
-    assert not (tmp_path / "report").exists()
 
 
 def test_a_results_file_says_how_many_rows_its_task_has(tmp_path):
@@ -292,7 +278,7 @@ def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
     assert edit[0] in text
     path.write_text(text.replace(edit[0], edit[1], 1))
     with pytest.raises(InputError) as caught:
-        load(path, tables=True)
+        load(path)
     assert caught.value.key == key and words in caught.value.message, caught.value
     assert caught.value.accepted
 
@@ -300,7 +286,7 @@ def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
 def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():
     """Each cost's q̈ meets J q̈ = p̈ − J̇q̇ exactly (a 3-D task), and its τ is what the
     numeric Newton–Euler needs for that q̈ at the state."""
-    a = load(SPATIAL, tables=True)
+    a = load(SPATIAL)
     d = derivation(a)
     assert set(d.solutions) == {"joint", "inertia", "torque"}
     st = d.state
@@ -373,7 +359,7 @@ def test_a_urdf_and_its_dh_table_give_the_same_model_and_solutions(tmp_path):
     (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
                                         "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n"
                                         "  tool: [1/4, 0, 0]\n" + _STATE)
-    table, urdf = (derivation(load(tmp_path / f"{name}.yaml", tables=True))
+    table, urdf = (derivation(load(tmp_path / f"{name}.yaml"))
                    for name in ("table", "urdf"))
     assert urdf.assignment.robot.convention == "urdf" and urdf.model.dof == 4
     rng = random.Random(0)
@@ -398,7 +384,7 @@ def test_a_number_of_a_urdf_is_a_number(tmp_path):
     (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
                                         "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n" + _STATE)
     with pytest.raises(InputError) as caught:
-        load(tmp_path / "urdf.yaml", tables=True)
+        load(tmp_path / "urdf.yaml")
     assert caught.value.key == "robot.urdf" and "<origin> of 'fixed2' rpy: not numbers: 'pi/2 0 0'" in caught.value.message
 
 
@@ -421,7 +407,7 @@ def test_a_urdf_that_is_not_one_serial_chain_is_named(tmp_path, text, words):
     (tmp_path / "arm.urdf").write_text(text)
     (tmp_path / "urdf.yaml").write_text("parameters: {}\nrobot:\n  urdf: arm.urdf\n" + _STATE)
     with pytest.raises(InputError) as caught:
-        load(tmp_path / "urdf.yaml", tables=True)
+        load(tmp_path / "urdf.yaml")
     assert caught.value.key == "robot.urdf" and words in caught.value.message, caught.value
     assert caught.value.accepted
 
@@ -430,7 +416,7 @@ def test_a_urdf_outside_the_assignments_folder_is_not_read(tmp_path):
     (tmp_path / "urdf.yaml").write_text("parameters: {}\nrobot:\n  urdf: ../arm.urdf\n"
                                         + _STATE)
     with pytest.raises(InputError) as caught:
-        load(tmp_path / "urdf.yaml", tables=True)
+        load(tmp_path / "urdf.yaml")
     assert caught.value.key == "robot.urdf" and "not a file beside" in caught.value.message
 
 
@@ -445,7 +431,7 @@ def test_a_urdf_of_rounded_angles_is_solved_in_decimals(tmp_path, monkeypatch):
     (tmp_path / "urdf.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
                                         "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n"
                                         "  tool: [1/4, 0, 0]\n" + _STATE)
-    table, urdf = (derivation(load(tmp_path / f"{name}.yaml", tables=True))
+    table, urdf = (derivation(load(tmp_path / f"{name}.yaml"))
                    for name in ("table", "urdf"))
     for cid, s in urdf.solutions.items():
         assert s.method == "decimals", (cid, s.method)

@@ -73,11 +73,11 @@ class Problems:
             bases = sorted((self.path.parent / BASE).glob("*.yaml"))
             if len(bases) == 1:
                 self.base_folder = bases[0].parent
-                self.base = load(bases[0])
+                self.base = load(bases[0], spatial=False)
             else:
-                self.base = load(next(iter(self.index.values())))
+                self.base = load(next(iter(self.index.values())), spatial=False)
         else:
-            self.base = load(self.path)
+            self.base = load(self.path, spatial=False)
         self._solved: dict[str | None, Problem | InputError] = {}
         self._base_derivation = None
 

@@ -103,7 +103,7 @@ def write_sheet(source: Path, out: Path, *, rubric: Path | None = None, edition:
                              file=str(source), accepted="an assignment file, or a variant's "
                                                         "folder <variants>/<id>/")
         source = found[0]
-    assignment = load(source)
+    assignment = load(source, spatial=False)
     key = (read_rubric(rubric) if rubric is not None else Rubric()).key(
         [c.id for c in assignment.costs])
     ctx = sheet_context(assignment, key, _variant_of(assignment), edition)

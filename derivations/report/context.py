@@ -236,7 +236,7 @@ def report_context(results: dict[str, Any], *, provenance: dict[str, str], figur
     return {
         **_problem(results, edition),
         "joints": list(range(1, n + 1)),
-        "redundant": n > 2, "costs_agree": agree,
+        "redundant": n > len(results["state"]["pdd"]), "costs_agree": agree,
         "symbolic_parameters": [k for k, v in results["parameters"].items() if v is None],
         "at_rest": all(e["srepr"] == "Integer(0)" for e in results["state"]["qd"]),
         "general": {k: v["latex"] for k, v in general.items()},
@@ -302,11 +302,60 @@ def _problem(data: dict[str, Any], edition: str) -> dict[str, Any]:
                         "description": text(own.get("parameters", {}).get(k, {}).get(
                             "description", v["description"]))}
                        for k, v in data["parameter_info"].items()],
-        "links": data["robot"]["links"],
+        "links": data["robot"].get("links", []),
+        **_arm(data["robot"]),
         "gravity": column(data["robot"]["gravity"]),
         "q": column(data["state"]["q"]), "qd": column(data["state"]["qd"]),
-        "pdd": column(data["state"]["pdd"]),
+        "pdd": column(data["state"]["pdd"]), "task_rows": len(data["state"]["pdd"]),
     }
+
+
+def _arm(robot: dict[str, Any]) -> dict[str, Any]:
+    """A spatial arm (results' robot.dh and robot.joints) as the templates show it: `spatial`,
+    its convention, and one row per joint, each number LaTeX (the joint
+    variable q_i added to θ_i or d_i by the joint's type)."""
+    if "joints" not in robot:
+        return {"spatial": False, "convention": None, "chain": [], "prismatic": []}
+    rows = []
+    for i, j in enumerate(robot["joints"], start=1):
+        variable = "theta" if j["type"] == "revolute" else "d"
+        moving = {k: j[k]["latex"] if k != variable else
+                  (f"q_{{{i}}}" if _zero(j[k]) else f"{j[k]['latex']} + q_{{{i}}}")
+                  for k in ("a", "alpha", "d", "theta")}
+        rows.append({"i": i, "type": j["type"], "revolute": j["type"] == "revolute", **moving,
+                     "mass": j["mass"]["latex"], "com_row": _row(j["com"]),
+                     "inertia_diagonal": _row([j["inertia"]["entries"][k][k] for k in range(3)]),
+                     "inertia_products": _row([j["inertia"]["entries"][r][c]
+                                               for r, c in ((0, 1), (0, 2), (1, 2))]),
+                     "origins": [{"xyz": _row(o[:3]), "rpy": _row(o[3:])}
+                                 for o in j.get("origins", [])],
+                     "axis_row": _row(j["axis"]) if "axis" in j else None})
+    return {"spatial": True, "convention": robot["dh"], "chain": rows,
+            "tool_row": _row(robot["tool"]),
+            "prismatic": [r["i"] for r in rows if not r["revolute"]]}
+
+
+def _row(entries: list[dict]) -> str:
+    """A short vector written in a line: (a, b, c), a fraction whose decimal ends as that
+    decimal (119/2500 as 0.0476, exactly: a URDF's numbers read as they were written)."""
+    return r"\left(" + ", ".join(_terminating(e) or _shown(e) for e in entries) + r"\right)"
+
+
+_RATIONAL = re.compile(r"Rational\((-?\d+), (\d+)\)")
+
+
+def _terminating(e: dict) -> str | None:
+    """The exact decimal of a rational entry whose denominator is 2^a 5^b (at most 8 digits
+    after the point), else None."""
+    match = _RATIONAL.fullmatch(e["srepr"])
+    if not match:
+        return None
+    p, q = int(match[1]), int(match[2])
+    for places in range(1, 9):
+        if p * 10**places % q == 0:
+            digits = str(abs(p) * 10**places // q).rjust(places + 1, "0")
+            return ("-" if p < 0 else "") + digits[:-places] + "." + digits[-places:]
+    return None
 
 
 def handout_context(problem: dict[str, Any], *, provenance: dict[str, str],

@@ -107,7 +107,7 @@ def ids(results: dict) -> dict[str, Quantity]:
                                     r"\ddot{p}": results["state"]["pdd"]}),
     }
     out["robot.gravity"] = Quantity("matrix", [[e] for e in results["robot"]["gravity"]])
-    for i, link in enumerate(results["robot"]["links"], 1):
+    for i, link in enumerate(results["robot"].get("links", []), 1):
         for k, e in link.items():
             out[f"robot.links.{i}.{k}"] = Quantity("matrix", [[e]])
     for k in ("p", "Jdot_qd"):

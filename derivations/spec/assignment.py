@@ -207,10 +207,10 @@ def _is_positive(expr: sp.Expr, values: dict) -> bool | None:
     return bool(at > 0)
 
 
-def load(path: str | Path, *, tables: bool = False) -> Assignment:
-    """Read and validate an assignment file. An arm given as a DH table (`robot.dh`) is read
-    with `tables` alone: `results` takes it (symbolic.chain, checks.chain_suite), the other
-    commands' outputs are of planar arms only so far."""
+def load(path: str | Path, *, spatial: bool = True) -> Assignment:
+    """Read and validate an assignment file. A spatial arm (a DH table, `robot.dh`, or a URDF
+    file, `robot.urdf`) is refused where not `spatial`: the commands whose outputs are of
+    planar arms only so far (variants, grading, claims) say so."""
     source = str(path)
     data, lines, digest = read_yaml(Path(path), source)
     r = _Reader(source, lines)
@@ -236,12 +236,12 @@ def load(path: str | Path, *, tables: bool = False) -> Assignment:
     r.values = values
 
     if isinstance(top["robot"], dict) and {"dh", "joints", "urdf"} & set(top["robot"]):
-        if not tables:
+        if not spatial:
             raise r.fail("robot.urdf" if "urdf" in top["robot"] else
                          "robot.dh" if "dh" in top["robot"] else "robot.joints",
-                         "an arm given as a DH table has its results.json (`python -m "
-                         "derivations results`), but not yet this command's outputs (its "
-                         "figures, report, code, handout, variants or claims)",
+                         "a spatial arm (a DH table or a URDF file) has its results, report, "
+                         "code and problem sheet, but not yet this command's outputs "
+                         "(variants, grading, claims)",
                          accepted="a planar arm: robot: {gravity: [x, y], links: [...]}")
         return _spatial(r, top, name, title, course, description, parameters, values, digest,
                         source, lines)

@@ -1,0 +1,164 @@
+"""The report of a spatial arm: its pose's geometry against the numeric transforms, its figure
+of four views, its problem and model in both editions, every published equation checked
+against results.json, and the commands that do not take such an arm yet."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
+
+from derivations.checks import chain_newton_euler as ne
+from derivations.report import spatial_figures
+from derivations.report.verify import verify_report
+from derivations.results.serialise import geometry
+from derivations.spec.assignment import load
+from derivations.symbolic.chain import derive
+from tests.conftest import HANG, ROOT
+
+SPATIAL = ROOT / "tests" / "fixtures" / "spatial_four.yaml"
+
+
+def _cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "derivations", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=HANG)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """spatial_four's report in both editions, as Markdown, typst's PDF and LaTeX, from one
+    build (its layout is tests/test_layout.py's, on the published reports)."""
+    out = tmp_path_factory.mktemp("spatial") / "out"
+    run = _cli("build", SPATIAL, "--out", out, "--random-cases", "10", "--edition", "en,zh",
+               "--formats", "pdf,tex")
+    assert run.returncode == 0, run.stderr
+    return out
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified", "urdf"])
+def test_the_pose_drawn_is_where_the_numeric_transforms_put_the_arm(tmp_path, convention):
+    """The figure's points (from the symbolic frames) against the numeric transforms of
+    checks.chain_newton_euler, which share no code with them: each frame's origin is a corner
+    of the links' path, the tool point its end, each centre of mass where the frame puts it."""
+    a = load(SPATIAL)
+    if convention == "standard":
+        (tmp_path / "arm.yaml").write_text(SPATIAL.read_text().replace("dh: modified",
+                                                                       "dh: standard"))
+        a = load(tmp_path / "arm.yaml")
+    elif convention == "urdf":  # the fixture's table written as a URDF (tests/test_chain.py)
+        from tests.test_chain import RADIANS, _STATE, _urdf
+        (tmp_path / "arm.urdf").write_text(_urdf(lambda x: RADIANS[x]))
+        (tmp_path / "arm.yaml").write_text("parameters:\n  g: {value: 9.81}\nrobot:\n"
+                                           "  urdf: arm.urdf\n  gravity: [0, 0, -g]\n"
+                                           "  tool: [1/4, 0, 0]\n" + _STATE)
+        a = load(tmp_path / "arm.yaml")
+        assert a.robot.convention == "urdf"
+    g = geometry(a)
+    numeric = ne.NumericChain.of(a.robot, a.values)
+    q = np.array([float(x) for x in a.q])
+    frames = ne.transforms(numeric, q)
+    origins = [T[:3, 3] for T in frames]
+    path = np.array(g["path"])
+    for o in origins:  # every frame's origin is on the path
+        assert np.min(np.linalg.norm(path - o, axis=1)) < 1e-12
+    assert np.allclose(path[-1], ne.tool_position(numeric, q), atol=1e-12)
+    coms = [frames[i + 1][:3, :3] @ np.array([float(sp.sympify(x).xreplace(a.values))
+                                              for x in j.com]) + origins[i + 1]
+            for i, j in enumerate(a.robot.joints)]
+    assert np.allclose(g["coms"], coms, atol=1e-12)
+    # and the path's end is the model's p at the pose
+    m = derive(a.robot)
+    p = [float(x.xreplace(dict(zip(m.q, a.q))).xreplace(a.values)) for x in m.p]
+    assert np.allclose(path[-1], p, atol=1e-12)
+
+
+def test_a_symbolic_arm_has_no_pose_to_draw():
+    a = load(ROOT / "tests" / "fixtures" / "spatial_four.yaml")
+    symbolic = type(a.robot)(a.robot.convention, a.robot.joints, a.robot.gravity,
+                             (sp.Symbol("t"), 0, 0))
+    assert geometry(type(a)(**{**a.__dict__, "robot": symbolic})) is None
+
+
+def test_the_four_views_project_the_base_frame_as_drawn():
+    """front x–z, side y–z, top x–y; the isometric view from (1, −1, 1) keeps lengths along
+    the axes alike and shows z upwards."""
+    p = (0.25, -0.5, 2.0)
+    assert spatial_figures.project(p, "front") == (0.25, 2.0)
+    assert spatial_figures.project(p, "side") == (-0.5, 2.0)
+    assert spatial_figures.project(p, "top") == (0.25, -0.5)
+    axes = [spatial_figures.project(e, "iso") for e in np.eye(3)]
+    assert np.allclose([np.hypot(*v) for v in axes], np.sqrt(2 / 3))
+    assert axes[2][0] == 0 and axes[2][1] > 0  # z up
+    assert np.isclose(spatial_figures.project((1, -1, 1), "iso"), (0, 0)).all()  # the eye
+
+
+def test_the_figure_of_a_spatial_arm_has_its_four_views(built):
+    svg = (built / "figures" / "arm.svg").read_text()
+    for view in ("front", "side", "top", "iso"):
+        assert f'id="links-{view}"' in svg and f'id="pdd-{view}"' in svg
+    for i in range(1, 5):
+        assert f'id="joint-{i}-iso"' in svg and f'id="com-{i}-iso"' in svg
+    assert 'id="gravity-top"' not in svg  # gravity along z: seen end-on from above
+    assert (built / "figures" / "arm.zh.svg").is_file()
+
+
+def test_the_report_states_the_table_and_the_spatial_model(built):
+    results = json.loads((built / "results.json").read_text())
+    md = (built / "spatial_four.md").read_text()
+    assert "The arm has 4 joints in space (joint 3 prismatic, the others revolute)" in md
+    assert "redundant by 1" in md
+    assert "modified\nDenavit–Hartenberg convention" in md
+    rows = [line for line in md.splitlines() if line.startswith("| 3 | prismatic |")]
+    a, alpha, theta = (results["robot"]["joints"][2][k]["latex"] for k in ("a", "alpha", "theta"))
+    assert rows == [f"| 3 | prismatic | ${a}$ | ${alpha}$ | $q_{{3}}$ | ${theta}$ |"]
+    assert "The $3 \\times 3$ matrix $J W^{-1} J^{\\top}$" in md
+    assert "Checks on 2 random tables" in md and "3 to 5 joints" in md
+    for planar in ("in the plane", "\\theta_i = q_1 + \\dots + q_i", "l_j (\\cos\\theta_j"):
+        assert planar not in md
+    zh = (built / "spatial_four.zh.md").read_text()
+    assert "机械臂在空间中有 4 个关节（关节 3 为移动关节，其余为转动关节）" in zh
+    assert "改进 Denavit–Hartenberg 约定" in zh and "平面" not in zh.split("# 记号")[0]
+
+
+def test_every_equation_of_a_spatial_report_is_the_computation(built):
+    """report.verify on both editions: each display equation and table cell against
+    results.json, as `make verify` does for the published reports."""
+    results = json.loads((built / "results.json").read_text())
+    checked = verify_report(built, results)
+    assert not checked.problems, checked.problems[:3]
+    assert checked.equations > 40 and checked.cells > 20
+
+
+def test_a_spatial_report_is_rendered_again_from_its_results(built, tmp_path):
+    run = _cli("report", built / "results.json", "--out", tmp_path / "again", "--formats", "tex")
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "again" / "spatial_four.md").read_text() == \
+        (built / "spatial_four.md").read_text()
+
+
+def test_the_commands_that_do_not_take_a_spatial_arm_say_so(tmp_path):
+    """Variants (and grading, and claims) of a spatial arm: one clear message, exit 2,
+    nothing written."""
+    run = _cli("variants", SPATIAL, "--count", "2", "--seed", "1", "--out", tmp_path / "v")
+    assert run.returncode == 2
+    assert "a spatial arm (a DH table or a URDF file) has its results, report, code and " \
+           "problem sheet, but not yet this command's outputs" in run.stderr
+    assert not (tmp_path / "v").exists()
+
+
+@given(st.integers(-10**6, 10**6), st.integers(1, 10**5))
+def test_a_fraction_is_written_as_its_decimal_only_where_that_ends(p, q):
+    """The problem's tables write 119/2500 as 0.0476, and 1/3 as a fraction: the decimal, where
+    there is one, is the number exactly."""
+    from fractions import Fraction
+    from derivations.report.context import _terminating
+    x = Fraction(p, q)
+    shown = _terminating({"srepr": sp.srepr(sp.Rational(p, q))})
+    if shown is None:
+        assert x.denominator == 1 or any(Fraction(x * 10**k).denominator != 1
+                                         for k in range(1, 9))
+    else:
+        assert Fraction(shown) == x and x.denominator != 1
