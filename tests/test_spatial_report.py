@@ -162,3 +162,47 @@ def test_a_fraction_is_written_as_its_decimal_only_where_that_ends(p, q):
                                          for k in range(1, 9))
     else:
         assert Fraction(shown) == x and x.denominator != 1
+
+
+def test_a_spatial_arm_that_is_not_redundant_is_solved_by_its_jacobian(tmp_path):
+    """An RRR elbow, every parameter a symbol: J is square, so each cost's q̈ is J⁻¹b,
+    exactly, and the torques and multipliers follow from it (Jᵀλ = ∇H); the torque cost's
+    steps through (MᵀW_τM)⁻¹ are left out, not waited for."""
+    from derivations.symbolic.derivation import derivation
+    from derivations.symbolic.solutions import task_rhs
+    (tmp_path / "elbow.yaml").write_text(ELBOW)
+    d = derivation(load(tmp_path / "elbow.yaml"))
+    state, b = d.state, task_rhs(d.state, d.assignment.pdd)
+    assert set(d.solutions) == {"joint", "inertia", "torque"} and not d.unsolved
+    zero = lambda m: m.applyfunc(lambda e: sp.cancel(sp.expand(e))) == sp.zeros(*m.shape)  # noqa: E731
+    for cid, s in d.solutions.items():
+        assert zero(state.J * s.qdd - b), cid
+        assert zero(s.tau - (state.M * s.qdd + state.h)), cid
+        gradient = state.M.T * s.W * s.tau if s.cost.kind == "torque" else s.W * s.qdd
+        assert zero(state.J.T * s.lam - gradient), cid
+    assert d.steps["torque"] is None and d.steps["joint"] is not None
+
+
+ELBOW = """\
+name: elbow
+parameters:
+  l1: {unit: m}
+  l2: {unit: m}
+  l3: {unit: m}
+  m1: {unit: kg}
+  m2: {unit: kg}
+  m3: {unit: kg}
+  g: {unit: m/s^2}
+robot:
+  dh: standard
+  gravity: [0, 0, -g]
+  joints:
+    - {type: revolute, d: l1, alpha: pi/2, mass: m1, com: [0, -l1/2, 0], inertia: {rod: l1, axis: y}}
+    - {type: revolute, a: l2, mass: m2, com: [-l2/2, 0, 0], inertia: {rod: l2}}
+    - {type: revolute, a: l3, mass: m3, com: [-l3/2, 0, 0], inertia: {rod: l3}}
+state:
+  q: [pi/6, pi/4, -pi/2]
+  qd: [1/2, -1, 1/4]
+task:
+  pdd: [1, 0, -1/2]
+"""

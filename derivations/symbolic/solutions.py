@@ -372,7 +372,18 @@ class _Problem:
         JT = _transpose(J)
         W = self.M if cost.rule == "inertia" else [[K.element(W_sym[i, j]) for j in range(n)]
                                                    for i in range(n)]
-        if cost.kind == "torque":
+        if len(J) == n:  # as many task rows as joints: q̈ = J⁻¹b, whatever the cost
+            D = _det(K, J)
+            self._bounded(D)
+            c = _mat(K, _adj(K, J), b)                          # q̈ = adj(J) b / D
+            qdd = (c, D)
+            tau = (_add(_mat(K, self.M, c), _scale(K, self.h, D)), D)
+            x, W_x = (tau, W) if cost.kind == "torque" else (qdd, W)
+            # Jᵀλ = ∇H: W q̈, or Mᵀ W τ for a weight on τ
+            gradient = _mat(K, _transpose(self.M), _mat(K, W, tau[0])) \
+                if cost.kind == "torque" else _mat(K, W, c)
+            lam = (_mat(K, _adj(K, JT), gradient), K.mul(D, D))
+        elif cost.kind == "torque":
             Minv, dm = self.Minv()
             Y = _mat(K, Minv, JT)                              # M⁻¹Jᵀ = Y/dm
             y = _mat(K, Minv, self.h)                          # M⁻¹h = y/dm
@@ -384,7 +395,7 @@ class _Problem:
             rhs = _add(_scale(K, b, dm), _mat(K, J, y))        # (dm b + J y)/dm = b + J M⁻¹ h
             c = _mat(K, _adj(K, T), rhs)
             tau = _mat(K, Winv, _mat(K, Y, c))                 # τ = W⁻¹Gᵀλ, over D
-            lam = _scale(K, c, K.mul(dm, dw))                  # λ = T⁻¹(…)·dm² dw/dm, over D
+            lam = (_scale(K, c, K.mul(dm, dw)), D)             # λ = T⁻¹(…)·dm² dw/dm, over D
             qdd_num = _add(_mat(K, Minv, tau), _scale(K, y, -D))
             qdd = (qdd_num, K.mul(dm, D))                      # M⁻¹(τ − h) = (M⁻¹τ − D y)/…
             tau = (tau, D)
@@ -398,13 +409,12 @@ class _Problem:
             self._bounded(D, D)                                # q̈ and τ over D
             c = _mat(K, _adj(K, S), b)
             qdd = (_mat(K, X, c), D)                           # H⁻¹Jᵀλ, λ = dh·adj(S) b/D
-            lam = _scale(K, c, dh)
+            lam = (_scale(K, c, dh), D)
             tau = (_add(_mat(K, self.M, qdd[0]), _scale(K, self.h, D)), D)
             x, W_x = qdd, W
         value_num = K.mul(_mat(K, [[e[0] for e in x[0]]], _mat(K, W_x, x[0]))[0][0],
                           K.ring.ground_new(sp.QQ(1, 2)))
         value = (value_num, K.mul(x[1], x[1]))
-        lam = (lam, D)
         # every entry cancelled in the ring (and its size checked) before sympy sees any
         cancelled = {name: [self._cancelled(e[0], part[1]) for e in part[0]]
                      for name, part in (("qdd", qdd), ("tau", tau), ("lam", lam))}

@@ -59,6 +59,12 @@ def steps(solution: Solution, state: State, b: sp.Matrix) -> Steps | None:
     if any(too_large(x) for x in (*solution.qdd, *solution.lam)):
         return None  # steps longer than an answer too long to print: none worth reading
     torque = solution.cost.kind == "torque"
+    if torque and state.J.rows == state.J.cols >= 3:
+        # Not redundant in space (an elbow, a SCARA): q̈ = J⁻¹b whatever the cost, and the way
+        # through (MᵀW_τM)⁻¹, 3×3 in the parameters over Q(√2, √3), took over five minutes
+        # for the all-symbolic elbow. (A planar arm of two links keeps its steps: they are
+        # cheap, and tests/test_steps.py checks them.)
+        return None
     # The matrices apart from h: over the field of M, J, W and b alone they are cheap (h brings
     # g, and rational functions of it over a number field cost a gcd per operation). What
     # involves h follows from them and the solution: r = J Q⁻¹ Jᵀ λ, and q̈_h is q̈ less the
