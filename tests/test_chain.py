@@ -158,7 +158,7 @@ def test_a_planar_arm_as_a_table_has_the_planar_model(convention):
 
 # --- an assignment's DH table -----------------------------------------------------------------
 
-SPATIAL = ROOT / "tests" / "fixtures" / "spatial_four.yaml"
+SPATIAL = ROOT / "data" / "spatial_four.yaml"
 
 
 def test_an_assignment_reads_a_dh_table_and_its_shorthands():

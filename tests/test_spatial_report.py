@@ -19,7 +19,7 @@ from derivations.spec.assignment import load
 from derivations.symbolic.chain import derive
 from tests.conftest import HANG, ROOT
 
-SPATIAL = ROOT / "tests" / "fixtures" / "spatial_four.yaml"
+SPATIAL = ROOT / "data" / "spatial_four.yaml"
 
 
 def _cli(*args, cwd=ROOT):
@@ -76,7 +76,7 @@ def test_the_pose_drawn_is_where_the_numeric_transforms_put_the_arm(tmp_path, co
 
 
 def test_a_symbolic_arm_has_no_pose_to_draw():
-    a = load(ROOT / "tests" / "fixtures" / "spatial_four.yaml")
+    a = load(SPATIAL)
     symbolic = type(a.robot)(a.robot.convention, a.robot.joints, a.robot.gravity,
                              (sp.Symbol("t"), 0, 0))
     assert geometry(type(a)(**{**a.__dict__, "robot": symbolic})) is None
