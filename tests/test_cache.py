@@ -74,10 +74,14 @@ def test_an_assignment_with_the_same_arm_does_not_re_derive(folder, monkeypatch)
     assert len(list(folder.glob("*.json"))) == 1
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "data").glob("*.yaml")), ids=lambda p: p.stem)
+# The planar assignments: a spatial arm's model is not stored (symbolic.chain derives it each
+# time, faster than the store reads a planar one back).
+PLANAR = [p for p in sorted((ROOT / "data").glob("*.yaml"))
+          if not p.stem.endswith("_claims") and "\n  links:" in p.read_text()]
+
+
+@pytest.mark.parametrize("path", PLANAR, ids=lambda p: p.stem)
 def test_a_cached_model_is_the_derived_one_exactly(folder, path):
-    if path.stem.endswith("_claims"):
-        pytest.skip("a claims file, not an assignment")
     robot = load(path).robot
     derived = model.derive(robot)
     stored_model(robot)

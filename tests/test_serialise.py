@@ -70,9 +70,11 @@ def test_norms_geometry_and_condition_number_are_the_doubles_nearest_to_them(bui
             assert results["solutions"][cid]["norms"][key] == float(sp.N(exact, 60)), (cid, key)
     with mpmath.workdps(60):
         J = mpmath.matrix([[mpmath.mpf(sp.N(x.xreplace(values), 70)) for x in d.state.J.row(i)]
-                           for i in range(2)])
+                           for i in range(d.state.J.rows)])
         sigma = mpmath.svd_r(J, compute_uv=False)
         assert results["model"]["condition_number"] == float(max(sigma) / min(sigma))
+        if "path" in results["geometry"]:
+            return  # a spatial arm's: tests/test_spatial_report.py, against the transforms
         theta, x, y = 0, 0, 0
         for link, q, joint, com in zip(d.assignment.robot.links, d.assignment.q,
                                        results["geometry"]["joints"][1:], results["geometry"]["coms"]):
