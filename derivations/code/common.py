@@ -9,6 +9,7 @@ on q̈ or on τ; the solvers solve the report's KKT system numerically from M, C
 from __future__ import annotations
 
 import dataclasses
+import heapq
 import keyword
 import re
 import unicodedata
@@ -230,27 +231,71 @@ def _trigonometric(exprs, q, wide: bool) -> dict[sp.Expr, tuple[sp.Symbol, tuple
 def _cse(exprs: list[sp.Expr]) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     """sympy.cse, then each temporary put back where naming it does not pay: a temporary used
     once, or one that saves no more than two operations in all (3*x0, l/2), reads worse as a
-    name than as what it is."""
+    name than as what it is. The first such temporary goes back, then the first of those left,
+    until none is; each step recounts only the expressions it changes (a seven-joint arm's C
+    has thousands of temporaries, and recounting them all at every step takes hours)."""
     taken = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     symbols = sp.numbered_symbols("x", exclude=taken)
     temporaries, reduced = sp.cse(exprs, symbols=symbols, order="canonical")
-    changed = True
-    while changed:
-        changed = False
-        uses = Counter(s for e in [*(e for _, e in temporaries), *reduced]
-                       for s in _symbols_with_multiplicity(e))
-        for k, (s, e) in enumerate(temporaries):
-            if uses[s] <= 1 or sp.count_ops(e) * (uses[s] - 1) <= 2:
-                rest = temporaries[:k] + temporaries[k + 1:]
-                temporaries = [(t, v.xreplace({s: e})) for t, v in rest]
-                reduced = [r.xreplace({s: e}) for r in reduced]
-                changed = True
-                break
+    order = [s for s, _ in temporaries]
+    index = {s: k for k, s in enumerate(order)}
+    # every expression by its key: a temporary, or the position of an entry
+    value: dict = {s: e for s, e in temporaries} | dict(enumerate(reduced))
+    counts = {key: _occurrences(e, index) for key, e in value.items()}
+    uses: Counter = Counter()
+    where: dict = {s: set() for s in order}  # temporary -> the keys of the expressions it is in
+    for key, c in counts.items():
+        uses.update(c)
+        for t in c:
+            where[t].add(key)
+    ops: dict = {}  # count_ops of a temporary's expression, while it stays the same
+
+    def back(s) -> bool:
+        if uses[s] <= 1:
+            return True
+        if s not in ops:
+            ops[s] = sp.count_ops(value[s])
+        return ops[s] * (uses[s] - 1) <= 2
+
+    candidates = [k for k, s in enumerate(order) if back(s)]
+    while candidates:
+        s = order[heapq.heappop(candidates)]
+        if s not in value or not back(s):
+            continue  # put back already, or no longer worth it
+        e = value.pop(s)
+        own = counts.pop(s)
+        uses.subtract(own)
+        for t in own:
+            where[t].discard(s)
+        changed = set(own)
+        for key in where.pop(s):
+            value[key] = value[key].xreplace({s: e})
+            old, new = counts[key], _occurrences(value[key], index)
+            uses.subtract(old)
+            uses.update(new)
+            for t in old.keys() - new.keys() - {s}:
+                where[t].discard(key)
+            for t in new.keys() - old.keys():
+                where[t].add(key)
+            counts[key] = new
+            changed |= old.keys() | new.keys()
+            if key in index:  # a temporary: its own count_ops changed
+                ops.pop(key, None)
+                changed.add(key)
+        for t in changed:
+            if t in value and back(t):
+                heapq.heappush(candidates, index[t])
+    kept = [s for s in order if s in value]
     # renumber what is left x0, x1, … in order
     fresh = sp.numbered_symbols("x", exclude=taken)
-    rename = {s: next(fresh) for s, _ in temporaries}
-    return ([(rename[s], e.xreplace(rename)) for s, e in temporaries],
-            [r.xreplace(rename) for r in reduced])
+    rename = {s: next(fresh) for s in kept}
+    return ([(rename[s], value[s].xreplace(rename)) for s in kept],
+            [value[i].xreplace(rename) for i in range(len(reduced))])
+
+
+def _occurrences(e: sp.Expr, temporaries) -> Counter:
+    """How often each of `temporaries` occurs in e's tree."""
+    return Counter(s for s in _symbols_with_multiplicity(e) if s in temporaries)
 
 
 def _symbols_with_multiplicity(e: sp.Expr):
