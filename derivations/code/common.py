@@ -20,18 +20,24 @@ import sympy as sp
 
 from ..notation import cost_letters
 from ..spec.assignment import Assignment, Cost
+from ..spec.chain import Chain
 from ..symbolic.model import Model
 from .names import MODEL, Names, NameClash, names as _names
 
-TITLES = {
+TITLES = {  # {point}: the tip of a planar arm, the tool point of a spatial one
     "M": "inertia matrix M(q)",
     "C": "Coriolis matrix C(q, q̇) (from the Christoffel symbols of M)",
     "g": "gravity vector g(q)",
-    "J": "Jacobian J(q) of the tip position",
-    "Jdot_qd": "drift J̇(q, q̇) q̇ of the tip acceleration",
-    "p": "tip position p(q)",
+    "J": "Jacobian J(q) of the {point} position",
+    "Jdot_qd": "drift J̇(q, q̇) q̇ of the {point} acceleration",
+    "p": "{point} position p(q)",
 }
-UNITS = {"M": "kg m^2", "C": "kg m^2/s", "g": "N m", "J": "m", "Jdot_qd": "m/s^2", "p": "m"}
+UNITS = {"M": "kg m^2", "C": "kg m^2/s", "g": "N m", "J": "m", "Jdot_qd": "m/s^2", "p": "m",
+         "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m"}
+# The units where a prismatic joint's variable (m) takes the place of an angle (rad): in its
+# row or column, and where two such cross.
+PRISMATIC_UNITS = {"M": ("kg m", "kg"), "C": ("kg m/s", "kg/s"), "g": ("N",), "J": ("1",),
+                   "q": ("m",), "qd": ("m/s",), "qdd": ("m/s^2",), "tau": ("N",)}
 # Names the generated code uses for itself, or that Python or MATLAB reserve: a parameter with
 # one of these names gets a trailing '_' in the code (its key in `params` stays its own).
 OWN = {"q", "qd", "pdd", "params", "values", "n", "A", "M", "J", "W", "H", "f", "K", "z", "h",
@@ -77,10 +83,6 @@ class Routine:
     symmetric: bool
 
     @property
-    def title(self) -> str:
-        return TITLES[self.name]
-
-    @property
     def is_vector(self) -> bool:
         return self.shape[1] == 1
 
@@ -117,6 +119,33 @@ class Plan:
     pdd: tuple[sp.Expr, ...] | None   # None where p̈ depends on a parameter without a value
     routines: tuple[Routine, ...]     # in the order of names.MODEL
     costs: tuple[CostPlan, ...]
+    rows: int = 2                     # of the task: p̈ and λ (2 planar, 3 spatial)
+    prismatic: tuple[str, ...] = ()   # the variables of prismatic joints (q3)
+    arm: tuple[str, ...] = ()         # what a spatial arm is, sentence by sentence (ASCII)
+
+    @property
+    def point(self) -> str:
+        """What the task moves: the tip of a planar arm, the tool point of a spatial one."""
+        return "tool point" if self.arm else "tip"
+
+    def title_of(self, name: str, titles: dict[str, str] = TITLES) -> str:
+        return titles[name].format(point=self.point)
+
+    def units(self, key: str) -> str:
+        """The unit of M, C, g, J, Jdot_qd, p or q, qd, qdd, tau, and where a prismatic joint
+        changes it: "N m (N for q3)"."""
+        unit = UNITS[key]
+        if not self.prismatic or key not in PRISMATIC_UNITS:
+            return unit
+        which = " and ".join(self.prismatic)
+        one, *both = PRISMATIC_UNITS[key]
+        if key in ("M", "C"):
+            return (f"{unit}; {one} in the row or column of {which}"
+                    + (f", {both[0]} where two of them cross" if len(self.prismatic) > 1
+                       else f", {both[0]} in both"))
+        if key == "J":
+            return f"{unit}; {one} in the column of {which}"
+        return f"{unit}; {one} for {which}"
 
     @property
     def missing(self) -> tuple[str, ...]:
@@ -138,10 +167,48 @@ def plan(assignment: Assignment, model: Model, *, code_version: str, source: str
     letters = cost_letters([c.id for c in a.costs])
     costs = tuple(_cost(c, letters[c.id], named, parameters, local) for c in a.costs)
     pdd = tuple(sp.sympify(e).xreplace(a.values) for e in a.pdd)
+    spatial = isinstance(a.robot, Chain)
     return Plan(names=named, name=a.name, title=a.title, source=source, sha256=a.sha256,
                 code_version=code_version, n=model.dof, parameters=parameters, q=a.q, qd=a.qd,
                 pdd=None if any(e.free_symbols for e in pdd) else pdd, routines=routines,
-                costs=costs)
+                costs=costs, rows=model.J.rows,
+                prismatic=tuple(f"q{i + 1}" for i, j in enumerate(a.robot.joints)
+                                if not j.revolute) if spatial else (),
+                arm=tuple(describe(a.robot)) if spatial else ())
+
+
+CONVENTIONS = {
+    "standard": "a standard Denavit-Hartenberg table (Spong, Siciliano: joint i turns about or "
+                "slides along z_(i-1), frame i at the far end of link i)",
+    "modified": "a modified Denavit-Hartenberg table (Craig: joint i turns about or slides "
+                "along z_i, a and alpha on its row those of the link before it)",
+    "urdf": "the serial chain of a URDF file (each joint placed by its origins, x y z then "
+            "roll pitch yaw, and turning about or sliding along its axis)",
+}
+
+
+def describe(chain: Chain):
+    """The sentences that say what a spatial arm is: its joints, gravity, tool point, and each
+    joint's row and link, as the assignment gives them (ASCII, for both languages' files)."""
+    text = lambda e: sp.sstr(sp.sympify(e))  # noqa: E731
+    vector = lambda v: "(" + ", ".join(text(x) for x in v) + ")"  # noqa: E731
+    n = chain.dof
+    yield (f"A spatial serial arm of {n} joints ({', '.join(j.type for j in chain.joints)}), "
+           f"given as {CONVENTIONS[chain.convention]}; gravity {vector(chain.gravity)} in the "
+           f"base frame; the tool point {vector(chain.tool)} in frame {n}.")
+    for i, j in enumerate(chain.joints, 1):
+        q = f"q{i}"
+        if chain.convention == "urdf":
+            placed = "; ".join(f"xyz {vector(o[:3])} rpy {vector(o[3:])}" for o in j.origins)
+            row = (f"placed by {placed or 'no origin'}, "
+                   f"{'turning about' if j.revolute else 'sliding along'} {vector(j.axis)} by {q}")
+        else:
+            theta = text(j.theta + sp.Symbol(q)) if j.revolute else text(j.theta)
+            d = text(j.d) if j.revolute else text(j.d + sp.Symbol(q))
+            row = f"a = {text(j.a)}, alpha = {text(j.alpha)}, d = {d}, theta = {theta}"
+        inertia = "[" + ", ".join(vector(j.inertia.row(k)) for k in range(3)) + "]"
+        yield (f"Joint {i} ({j.type}): {row}; link {i}: mass {text(j.mass)}, centre of mass "
+               f"{vector(j.com)} and inertia {inertia} about it, in frame {i}.")
 
 
 def _parameters(a: Assignment):

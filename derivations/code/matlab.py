@@ -12,16 +12,16 @@ import sympy as sp
 from sympy.printing.octave import OctaveCodePrinter
 
 from ..lines import one_line
-from .common import CostPlan, Plan, Routine, UNITS, ascii_text, wrapped
+from .common import CostPlan, Plan, Routine, ascii_text, wrapped
 
 WIDTH = 99
 TITLES = {
     "M": "inertia matrix M(q)",
     "C": "Coriolis matrix C(q, qd)",
     "g": "gravity vector g(q)",
-    "J": "Jacobian J(q) of the tip position",
-    "Jdot_qd": "drift Jdot(q, qd)*qd of the tip acceleration",
-    "p": "tip position p(q)",
+    "J": "Jacobian J(q) of the {point} position",
+    "Jdot_qd": "drift Jdot(q, qd)*qd of the {point} acceleration",
+    "p": "{point} position p(q)",
 }
 RULES = {  # what each rule minimises, and its weight
     "joint": ("1/2 qdd'*qdd", "W = I on qdd"),
@@ -121,10 +121,14 @@ def _routine(plan: Plan, r: Routine, printer: Printer) -> str:
     rows, cols = r.shape
     shape = f"{rows}x{cols}"
     args = ", ".join(r.inputs)
-    inputs = " and ".join({"q": f"the joint angles q (rad, {n} entries)",
-                           "qd": f"the joint velocities qd (rad/s, {n})"}[x] for x in r.inputs)
+    inputs = " and ".join(({"q": f"the joint angles q (rad, {n} entries)",
+                            "qd": f"the joint velocities qd (rad/s, {n})"} if not plan.prismatic
+                           else {"q": f"the joint variables q ({plan.units('q')}; {n} entries)",
+                                 "qd": f"their rates qd ({plan.units('qd')}; {n})"})[x]
+                          for x in r.inputs)
     out = [f"function {r.name} = {fn}({args}, params)",
-           f"%{fn.upper()}  The {TITLES[r.name]} of {plan.name}: {shape} ({UNITS[r.name]}).",
+           f"%{fn.upper()}  The {plan.title_of(r.name, TITLES)} of {plan.name}: {shape} "
+           f"({plan.units(r.name)}).",
            *comment(f"{r.name} = {fn.upper()}({args}) at {inputs}, with the assignment's "
                      "parameters."),
            *_params_doc(plan, r.parameters, f"{r.name} = {fn.upper()}({args}, params)"),
@@ -159,10 +163,12 @@ def _solver(plan: Plan, c: CostPlan, printer: Printer) -> str:
            *comment(f"Cost {c.row}{label}: the qdd that minimises {minimises}",
                     lead=f"%{fn.upper()}  "),
            *comment(f"({weight}) subject to J(q)*qdd = pdd - Jdot(q, qd)*qd."),
-           *comment(f"[qdd, tau, lambda] = {fn.upper()}(q, qd, pdd) at the state q (rad), qd "
-                     f"(rad/s) ({n} entries each) for the desired tip acceleration pdd (m/s^2, "
-                     "2 entries), with the assignment's parameters: the joint accelerations qdd "
-                     "(rad/s^2), the torques tau = M*qdd + C*qd + g (N m) and the multiplier "
+           *comment(f"[qdd, tau, lambda] = {fn.upper()}(q, qd, pdd) at the state q "
+                     f"({plan.units('q')}), qd ({plan.units('qd')}) ({n} entries each) for the "
+                     f"desired {plan.point} acceleration pdd (m/s^2, {plan.rows} entries), with "
+                     "the assignment's parameters: the joint accelerations qdd "
+                     f"({plan.units('qdd')}), the torques tau = M*qdd + C*qd + g "
+                     f"({plan.units('tau')}) and the multiplier "
                      "lambda of the constraint, from the KKT system [H, -J'; J, 0]*[qdd; lambda] "
                      "= [-f; b], solved with \\."),
            *_params_doc(plan, plan.parameters, f"[qdd, tau, lambda] = {fn.upper()}(q, qd, pdd, "
@@ -170,7 +176,7 @@ def _solver(plan: Plan, c: CostPlan, printer: Printer) -> str:
            "%", *_provenance(plan),
            "if nargin < 4", "    params = struct();", "end",
            f"params = {f['params']}(params);",
-           *_check(plan, "q", n), *_check(plan, "qd", n), *_check(plan, "pdd", 2),
+           *_check(plan, "q", n), *_check(plan, "qd", n), *_check(plan, "pdd", plan.rows),
            f"M = {f['M']}(q, params);",
            f"h = {f['C']}(q, qd, params)*qd(:) + {f['g']}(q, params);",
            f"J = {f['J']}(q, params);",
@@ -190,10 +196,10 @@ def _solver(plan: Plan, c: CostPlan, printer: Printer) -> str:
         out += ["H = W;", f"f = zeros({n}, 1);"]
     else:  # 1/2 (M*qdd + h)'*W*(M*qdd + h)
         out += ["H = M'*W*M;", "f = M'*W*h;"]
-    out += ["K = [H, -J'; J, zeros(2)];",
+    out += [f"K = [H, -J'; J, zeros({plan.rows})];",
             "z = K \\ [-f; b];",
             f"qdd = z(1:{n});",
-            f"lambda = z({n + 1}:{n + 2});",
+            f"lambda = z({n + 1}:{n + plan.rows});",
             "tau = M*qdd + h;",
             "end"]
     return "\n".join(out) + "\n"
@@ -211,6 +217,8 @@ def _params(plan: Plan, printer: Printer) -> str:
         value = "no value" if p.value is None else number(printer, p.value)
         note = ", ".join(x for x in (one_line(p.unit), one_line(p.description)) if x)
         out += comment(f"{p.name} = {value}{f' ({note})' if note else ''}", lead="%     ")
+    for sentence in plan.arm:
+        out += comment(sentence)
     out += [*comment(f"P = {fn.upper()}(P0) takes the fields P0 gives from it and the "
                       "others from the assignment; a field that is no parameter is an error, "
                       "and so is a parameter left without a value."),
@@ -264,7 +272,7 @@ def _tables(plan: Plan, printer: Printer) -> str:
             *_cell_array("solvers", ["@" + c.matlab for c in plan.costs]),
             f"qdd = zeros({n}, numel(solvers));",
             f"tau = zeros({n}, numel(solvers));",
-            "lambda = zeros(2, numel(solvers));",
+            f"lambda = zeros({plan.rows}, numel(solvers));",
             "for k = 1:numel(solvers)",
             "    [qdd(:, k), tau(:, k), lambda(:, k)] = solvers{k}(q, qd, pdd, params);",
             "end",
@@ -279,14 +287,14 @@ def _tables(plan: Plan, printer: Printer) -> str:
             "end",
             "fprintf('parameters: %s\\n', strjoin(shown, ', '));",
             "shown = sprintf('%.15g, ', q);",
-            "fprintf('q   = (%s) rad\\n', shown(1:end - 2));",
+            f"fprintf('q   = (%s) {plan.units('q')}\\n', shown(1:end - 2));",
             "shown = sprintf('%.15g, ', qd);",
-            "fprintf('qd  = (%s) rad/s\\n', shown(1:end - 2));",
+            f"fprintf('qd  = (%s) {plan.units('qd')}\\n', shown(1:end - 2));",
             "shown = sprintf('%.15g, ', pdd);",
             "fprintf('pdd = (%s) m/s^2\\n', shown(1:end - 2));"]
-    heads = (("Joint accelerations qdd per cost (rad/s^2)", "qdd", "|qdd|", n),
-             ("Joint torques tau per cost (N m)", "tau", "|tau|", n),
-             ("Lagrange multipliers lambda per cost", "lambda", None, 2))
+    heads = ((f"Joint accelerations qdd per cost ({plan.units('qdd')})", "qdd", "|qdd|", n),
+             (f"Joint torques tau per cost ({plan.units('tau')})", "tau", "|tau|", n),
+             ("Lagrange multipliers lambda per cost", "lambda", None, plan.rows))
     for title, symbol, norm, size in heads:
         heading = [f"{symbol}{i + 1}" for i in range(size)] + ([norm] if norm else [])
         out += [f"fprintf('\\n{title}\\n');",

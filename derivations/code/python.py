@@ -6,6 +6,7 @@ report's KKT system with numpy.linalg.solve.
 """
 from __future__ import annotations
 
+import string
 import textwrap
 
 import sympy as sp
@@ -14,7 +15,7 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..lines import one_line
-from .common import CostPlan, Plan, Routine, UNITS, wrapped
+from .common import CostPlan, Plan, Routine, wrapped
 
 WIDTH = 99  # longest line before an expression is wrapped at its terms
 INDENT = "    "
@@ -103,6 +104,20 @@ def _reads(parameters) -> str:
     return text
 
 
+def _inputs(plan: Plan) -> dict[str, str]:
+    """What a model function's docstring says of q and qd."""
+    n = plan.n
+    if not plan.prismatic:
+        return {"q": f"q, the joint angles (rad, {n} entries)",
+                "qd": f"qd, the joint velocities (rad/s, {n})"}
+    return {"q": f"q, the joint variables ({plan.units('q')}; {n} entries)",
+            "qd": f"qd, their rates ({plan.units('qd')}; {n})"}
+
+
+def _unicode(unit: str) -> str:
+    return unit.replace("^2", "²")
+
+
 def _unpack(names, right: str) -> str:
     names = list(names)
     return f"{INDENT}{', '.join(names)}{',' if len(names) == 1 else ''} = {right}"
@@ -112,11 +127,10 @@ def _routine(plan: Plan, r: Routine, printer: Printer) -> list[str]:
     n = plan.n
     rows, cols = r.shape
     shape = f"{rows}" if r.is_vector else f"{rows}×{cols}"
-    inputs = " and ".join({"q": f"q, the joint angles (rad, {n} entries)",
-                           "qd": f"qd, the joint velocities (rad/s, {n})"}[x] for x in r.inputs)
+    inputs = " and ".join(_inputs(plan)[x] for x in r.inputs)
     out = [f"def {r.name}({', '.join(f'{x}: ArrayLike' for x in r.inputs)}, "
            "params: Mapping[str, float] | None = None) -> np.ndarray:",
-           f'{INDENT}"""The {r.title}: {shape} ({UNITS[r.name]}).',
+           *_paragraph(f'"""The {plan.title_of(r.name)}: {shape} ({plan.units(r.name)}).'),
            "",
            *_paragraph(f"Takes {inputs}; {_reads(r.parameters)}"),
            f'{INDENT}"""']
@@ -150,10 +164,11 @@ def _solver(plan: Plan, c: CostPlan, printer: Printer) -> list[str]:
            *_paragraph(f'"""Cost {c.row}: the q̈ that minimises {minimises} ({weight}) '
                        "subject to J(q) q̈ = p̈ − J̇(q, q̇) q̇."),
            "",
-           *_paragraph(f"Takes the state q (rad), qd (rad/s) ({n} entries each) and the desired "
-                       f"tip acceleration pdd (m/s², 2); {_reads(plan.parameters)} Returns "
-                       f"(qdd, tau, lam): q̈ (rad/s²), τ = M q̈ + C q̇ + g (N m) and the "
-                       "multiplier λ of the constraint."),
+           *_paragraph(f"Takes the state q ({plan.units('q')}), qd ({plan.units('qd')}) ({n} "
+                       f"entries each) and the desired {plan.point} acceleration pdd (m/s², "
+                       f"{plan.rows}); {_reads(plan.parameters)} Returns (qdd, tau, lam): q̈ "
+                       f"({_unicode(plan.units('qdd'))}), τ = M q̈ + C q̇ + g "
+                       f"({plan.units('tau')}) and the multiplier λ of the constraint."),
            f'{INDENT}"""',
            f"{INDENT}Mq, h, Jq, b = _task(q, qd, pdd, params)"]
     if c.weight is not None:
@@ -177,6 +192,7 @@ def _solver(plan: Plan, c: CostPlan, printer: Printer) -> list[str]:
     return out
 
 
+# string.Template: $rows, the task's, and the units of the joints' variables
 HELPERS = '''\
 def _parameters(params: Mapping[str, float] | None, *names: str) -> list[float]:
     """The values of `names`: from params where it gives them, else from PARAMS."""
@@ -207,7 +223,7 @@ def _task(q: ArrayLike, qd: ArrayLike, pdd: ArrayLike, params: Mapping[str, floa
           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """M(q), h = C(q, q̇) q̇ + g(q), J(q) and b = p̈ − J̇(q, q̇) q̇ at one state."""
     h = C(q, qd, params) @ np.asarray(_vector(qd, N, "qd")) + g(q, params)
-    b = np.asarray(_vector(pdd, 2, "pdd")) - Jdot_qd(q, qd, params)
+    b = np.asarray(_vector(pdd, $rows, "pdd")) - Jdot_qd(q, qd, params)
     return M(q, params), h, J(q, params), b
 
 
@@ -215,7 +231,7 @@ def _kkt(H: np.ndarray, f: np.ndarray, Mq: np.ndarray, h: np.ndarray, Jq: np.nda
          b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The minimiser of 1/2 q̈ᵀ H q̈ + fᵀ q̈ subject to J q̈ = b, from the KKT conditions
     H q̈ + f = Jᵀ λ, J q̈ = b: [[H, −Jᵀ], [J, 0]] [q̈; λ] = [−f; b]. Returns (q̈, τ, λ)."""
-    K = np.block([[H, -Jq.T], [Jq, np.zeros((2, 2))]])
+    K = np.block([[H, -Jq.T], [Jq, np.zeros(($rows, $rows))]])
     z = np.linalg.solve(K, np.concatenate([-f, b]))
     qdd, lam = z[:N], z[N:]
     return qdd, Mq @ qdd + h, lam
@@ -232,12 +248,12 @@ def tables(params: Mapping[str, float] | None = None) -> str:
     lines = [NAME,
              "parameters: " + (", ".join(f"{k} = {v:.15g}" for k, v in values.items())
                                or "none"),
-             "q   = (" + ", ".join(f"{x:.15g}" for x in q) + ") rad",
-             "qd  = (" + ", ".join(f"{x:.15g}" for x in qd) + ") rad/s",
+             "q   = (" + ", ".join(f"{x:.15g}" for x in q) + ") $q",
+             "qd  = (" + ", ".join(f"{x:.15g}" for x in qd) + ") $qd",
              "pdd = (" + ", ".join(f"{x:.15g}" for x in pdd) + ") m/s^2"]
-    heads = (("Joint accelerations qdd per cost (rad/s^2)", "qdd", N, "|qdd|"),
-             ("Joint torques tau per cost (N m)", "tau", N, "|tau|"),
-             ("Lagrange multipliers lambda per cost", "lambda", 2, None))
+    heads = (("Joint accelerations qdd per cost ($qdd)", "qdd", N, "|qdd|"),
+             ("Joint torques tau per cost ($tau)", "tau", N, "|tau|"),
+             ("Lagrange multipliers lambda per cost", "lambda", $rows, None))
     for k, (title, symbol, size, norm) in enumerate(heads):
         lines += ["", title, f"{'cost':<{LABEL}}"
                   + "".join(f"{symbol + str(i + 1):>{COLUMN}}" for i in range(size))
@@ -308,6 +324,8 @@ def module(plan: Plan) -> str:
         f"Generated by derivations {plan.code_version} from {plan.source} (sha256 "
         f"{plan.sha256}) out of the report's symbolic model; regenerate it rather than edit "
         "it.", width=WIDTH)
+    for sentence in plan.arm:
+        top += comment(sentence, width=WIDTH)
     doc = [f'"""{plan.name}: the model and the solutions of the assignment as code.']
     doc += [""] + _paragraph(
         "M, C, g, J, Jdot_qd and p evaluate the model at a state; solve_<cost> returns (q̈, τ, λ) "
@@ -338,4 +356,6 @@ def module(plan: Plan) -> str:
             *params, *state, *costs,
             f"LABEL, COLUMN = {label}, 22  # widths of the tables' columns"]
     solvers = ["SOLVERS = {"] + [f"    {literal(c.id)}: {c.python}," for c in plan.costs] + ["}"]
-    return "\n".join(head + body + ["", ""] + solvers + ["", ""]) + "\n" + HELPERS
+    helpers = string.Template(HELPERS).substitute(
+        rows=plan.rows, **{k: plan.units(k) for k in ("q", "qd", "qdd", "tau")})
+    return "\n".join(head + body + ["", ""] + solvers + ["", ""]) + "\n" + helpers
