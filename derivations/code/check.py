@@ -23,6 +23,7 @@ import sympy as sp
 
 from .. import processes
 from ..spec.assignment import Assignment
+from ..spec.chain import Chain
 from ..symbolic.model import Model
 from .matlab import literal
 from .names import CONDITIONING, RANDOM_STATES, TOLERANCE
@@ -30,13 +31,15 @@ from .names import CONDITIONING, RANDOM_STATES, TOLERANCE
 FLOOR = 1e-12      # SI units: below this a quantity counts as zero (C q̇ at rest)
 SEED = 20261216
 MODEL_KEYS = ("M", "C", "g", "J", "Jdot_qd", "p")
+MAX_JACOBIAN_CONDITION = 100  # κ(J) of a spatial arm's random poses
 OCTAVE = ("octave-cli", "octave")  # Debian's package `octave` installs both
 OCTAVE_PACKAGE = "octave"
 
 
 @dataclass(frozen=True)
 class States:
-    """A batch of states and parameter values: q, qd (N, n), pdd (N, 2), params[k] by name."""
+    """A batch of states and parameter values: q, qd (N, n), pdd (N, rows of the task),
+    params[k] by name."""
     q: np.ndarray
     qd: np.ndarray
     pdd: np.ndarray
@@ -64,17 +67,21 @@ def assignment_state(a: Assignment) -> States | None:
 
 def random_states(a: Assignment, cases: int = RANDOM_STATES, seed: int = SEED) -> States:
     """Random parameter values (each value times a factor in [1/2, 2], a parameter without a value
-    drawn from [1/2, 2]), regular poses of the arm they make, random q̇ and p̈."""
-    from ..checks.arms import regular_poses
+    drawn from [1/2, 2]), regular poses of the arm they make, random q̇ and p̈ (as many rows as
+    the task has: 2 for a planar arm, 3 for a spatial one)."""
     rng = np.random.default_rng(seed)
     params = []
     for _ in range(cases):
         params.append({name: (_float(p.value, {}) if p.value is not None else 1.0)
                        * float(rng.uniform(0.5, 2.0)) for name, p in a.parameters.items()})
-    arm = _arms(a, params)
-    q = regular_poses(rng, arm)
+    if isinstance(a.robot, Chain):
+        q = _regular_chain_poses(rng, a, _chains(a, params), params)
+    else:
+        from ..checks.arms import regular_poses
+        q = regular_poses(rng, _arms(a, params))
     n = a.robot.dof
-    return States(q, rng.normal(size=(cases, n)), rng.normal(size=(cases, 2)), tuple(params))
+    return States(q, rng.normal(size=(cases, n)), rng.normal(size=(cases, len(a.pdd))),
+                  tuple(params))
 
 
 def _values(a: Assignment, params: dict[str, float]) -> dict:
@@ -93,6 +100,39 @@ def _arms(a: Assignment, params):
     rows = [np.stack([np.broadcast_to(np.asarray(x, dtype=float), (N,)) for x in group], 1)
             for group in f(*columns)]
     return Arm(*rows)
+
+
+def _chains(a: Assignment, params) -> list:
+    """The spatial arm's table at each case's parameter values, in floating point."""
+    from ..checks.chain_newton_euler import NumericChain
+    return [NumericChain.of(a.robot, {p.symbol: sp.Float(values[name], 17)
+                                      for name, p in a.parameters.items()})
+            for values in params]
+
+
+def _regular_chain_poses(rng: np.random.Generator, a: Assignment, chains, params
+                         ) -> np.ndarray:
+    """Joint variables (N, n) where the tool point's Jacobian is well conditioned,
+    κ(J) ≤ MAX_JACOBIAN_CONDITION (the Newton–Euler side's geometric J): a revolute joint's
+    angle in (−π, π), a prismatic joint's extension within ±1/2 of the assignment's. Poses
+    past the bound are redrawn: there the KKT system is ill-conditioned and the comparison
+    would measure the conditioning, not the code."""
+    from ..checks.chain_newton_euler import geometric_jacobian
+    revolute = chains[0].revolute
+    N, n = len(chains), len(revolute)
+    own = np.array([[_float(x, _values(a, p)) for x in a.q] for p in params])
+
+    def draw(rows: int, at: np.ndarray) -> np.ndarray:
+        return np.where(revolute, rng.uniform(-np.pi, np.pi, (rows, n)),
+                        at + rng.uniform(-0.5, 0.5, (rows, n)))
+    q = draw(N, own)
+    for _ in range(100):
+        bad = np.array([np.linalg.cond(geometric_jacobian(c, x)) > MAX_JACOBIAN_CONDITION
+                        for c, x in zip(chains, q)])
+        if not bad.any():
+            return q
+        q[bad] = draw(int(bad.sum()), own[bad])
+    raise RuntimeError("could not draw regular poses of the arm")  # pragma: no cover
 
 
 # --- what the code computes -------------------------------------------------------------------
@@ -169,29 +209,48 @@ def expected(results: dict) -> dict[str, np.ndarray]:
 def reference(a: Assignment, states: States, model: Model | None = None
               ) -> dict[str, np.ndarray]:
     """Independent numbers at `states`: Newton–Euler M, g, C q̇ and τ, geometric p, J and J̇q̇
-    (the tip acceleration at q̈ = 0), and each cost's q̈ and λ from its definition (numeric KKT).
+    (the acceleration of the tip, or of a spatial arm's tool point, at q̈ = 0), and each cost's
+    q̈ and λ from its definition (numeric KKT).
     C itself, which Newton–Euler does not give, comes from sympy's own lambdify of the model
     (without common subexpressions) when `model` is given."""
-    from ..checks import kinematics, newton_euler
     from ..checks.optimality import CostDefinition
-    arm = _arms(a, states.params)
-    q, qd, pdd = states.q, states.qd, states.pdd
-    M = newton_euler.inertia_matrix(arm, q)
-    g = newton_euler.gravity_torques(arm, q)
-    Cqd = newton_euler.velocity_torques(arm, q, qd)
-    J = kinematics.jacobian(arm, q)
-    Jdot_qd = newton_euler.tip_acceleration(arm, q, qd, np.zeros_like(q))
-    out = {"M": M, "g": g, "Cqd": Cqd, "J": J, "Jdot_qd": Jdot_qd,
-           "p": kinematics.tip_position(arm, q)}
-    h = Cqd + g
-    b = pdd - Jdot_qd
+    out, inverse_dynamics = _independent(a, states)
+    h = out["Cqd"] + out["g"]
+    b = states.pdd - out["Jdot_qd"]
     for c in a.costs:
-        qdd, lam = _solve_kkt(CostDefinition(c.id, c.rule, _weights(a, c, states)), M, h, J, b)
+        qdd, lam = _solve_kkt(CostDefinition(c.id, c.rule, _weights(a, c, states)), out["M"],
+                              h, out["J"], b)
         out |= {f"{c.id}.qdd": qdd, f"{c.id}.lambda": lam,
-                f"{c.id}.tau": newton_euler.inverse_dynamics(arm, q, qd, qdd)}
+                f"{c.id}.tau": inverse_dynamics(qdd)}
     if model is not None:
         out["C"] = _lambdified_C(a, model, states)
     return out
+
+
+def _independent(a: Assignment, states: States):
+    """M, g, C q̇, J, J̇q̇ and p at `states` from the checks' own model, and τ(q̈) at them:
+    the planar Newton–Euler and kinematics of a chain of links (batched), or the spatial
+    Newton–Euler of a table's transforms (checks.chain_newton_euler, one case at a time)."""
+    q, qd = states.q, states.qd
+    zero = np.zeros_like(q)
+    if isinstance(a.robot, Chain):
+        from ..checks import chain_newton_euler as ne
+        chains = _chains(a, states.params)
+
+        def each(function, *arrays):
+            return np.stack([function(c, *(x[k] for x in arrays)) for k, c in enumerate(chains)])
+        return ({"M": each(ne.inertia_matrix, q), "g": each(ne.gravity_torques, q),
+                 "Cqd": each(ne.velocity_torques, q, qd), "J": each(ne.geometric_jacobian, q),
+                 "Jdot_qd": each(ne.tool_acceleration, q, qd, zero),
+                 "p": each(ne.tool_position, q)},
+                lambda qdd: each(ne.inverse_dynamics, q, qd, qdd))
+    from ..checks import kinematics, newton_euler
+    arm = _arms(a, states.params)
+    return ({"M": newton_euler.inertia_matrix(arm, q), "g": newton_euler.gravity_torques(arm, q),
+             "Cqd": newton_euler.velocity_torques(arm, q, qd), "J": kinematics.jacobian(arm, q),
+             "Jdot_qd": newton_euler.tip_acceleration(arm, q, qd, zero),
+             "p": kinematics.tip_position(arm, q)},
+            lambda qdd: newton_euler.inverse_dynamics(arm, q, qd, qdd))
 
 
 def _solve_kkt(cost, M: np.ndarray, h: np.ndarray, J: np.ndarray, b: np.ndarray):
