@@ -32,6 +32,7 @@ from tests.conftest import HANG, requires
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data"
+FIXTURES = ROOT / "tests" / "fixtures"
 needs_octave = requires(check.OCTAVE_PACKAGE)
 
 # Not tuned for: four links with a parameter per link, q̇ ≠ 0, a centre of mass and an inertia
@@ -69,6 +70,10 @@ costs:
   - {id: elbow_torque, torque_weight: [[1, 0, 0, 0], [0, 3, 0, 0], [0, 0, 3, 0], [0, 0, 0, 1]]}
 """
 DATA_CASES = ("homework", "homework_moving", "two_link")
+# Spatial arms (tests/fixtures): four joints as a modified DH table with a prismatic joint, every
+# number given (solved exactly, with results.json); an RRR elbow as a standard table whose
+# parameters all lack values (from the model alone, checked at random values).
+SPATIAL_CASES = {"spatial_four": True, "spatial_elbow": False}
 
 
 @dataclasses.dataclass
@@ -93,7 +98,7 @@ class Case:
 
 
 def make_case(path: Path, folder: Path, *, solve: bool) -> Case:
-    a = load(path)
+    a = load(path, tables=True)
     if solve:
         d = derivation(a)
         results = json.loads(json.dumps(to_json(d)))
@@ -105,16 +110,27 @@ def make_case(path: Path, folder: Path, *, solve: bool) -> Case:
     return Case(a, model, results, folder, module)
 
 
-@pytest.fixture(scope="module", params=DATA_CASES + ("four_link", "untuned"))
+@pytest.fixture(scope="module", params=DATA_CASES + ("four_link", "untuned", *SPATIAL_CASES))
 def case(request, tmp_path_factory):
-    """An assignment and its generated code; exactly solved (with results.json) for DATA_CASES,
-    the others from the model alone (their exact solutions take seconds to minutes)."""
+    """An assignment and its generated code; exactly solved (with results.json) for DATA_CASES
+    and spatial_four, the others from the model alone (their exact solutions take seconds to
+    minutes, or have no values to take)."""
     if request.param == "untuned":
         path = tmp_path_factory.mktemp("untuned") / "four-params.yaml"
         path.write_text(UNTUNED)
+    elif request.param in SPATIAL_CASES:
+        path = FIXTURES / f"{request.param}.yaml"
     else:
         path = DATA / f"{request.param}.yaml"
-    return make_case(path, tmp_path_factory.mktemp("code"), solve=request.param in DATA_CASES)
+    return make_case(path, tmp_path_factory.mktemp("code"), solve=request.param in DATA_CASES
+                     or SPATIAL_CASES.get(request.param, False))
+
+
+@pytest.fixture(scope="module", params=list(SPATIAL_CASES))
+def spatial(request, tmp_path_factory):
+    """A spatial arm and its generated code, as `case` makes them."""
+    return make_case(FIXTURES / f"{request.param}.yaml", tmp_path_factory.mktemp("spatial"),
+                     solve=SPATIAL_CASES[request.param])
 
 
 @pytest.fixture(scope="module")
@@ -146,6 +162,8 @@ def test_python_equals_the_results_at_the_assignment_state(case):
 
 def test_python_equals_the_independent_model_at_the_assignment_state(case):
     state = check.assignment_state(case.assignment)
+    if state is None:
+        pytest.skip("a parameter has no value: checked at random values alone")
     want = check.reference(case.assignment, state, case.model)
     got = check.evaluate_python(case.module, state, case.cost_ids)
     assert agree(got, want, case.assignment, state) == []
@@ -235,6 +253,8 @@ def test_octave_equals_the_independent_model_at_random_states(case, random_state
 @needs_octave
 def test_octave_equals_the_results_at_the_assignment_state(case):
     state = check.assignment_state(case.assignment)
+    if state is None:
+        pytest.skip("a parameter has no value: checked at random values alone")
     want = check.expected(case.results) if case.results else check.reference(
         case.assignment, state, case.model)
     got = check.evaluate_octave(case.folder / "matlab", case.names.stem, case.solvers, state)
@@ -242,9 +262,10 @@ def test_octave_equals_the_results_at_the_assignment_state(case):
 
 
 @needs_octave
-@pytest.mark.parametrize("name", ["homework", "homework_moving"])
-def test_octave_tables_script_prints_the_results(name, tmp_path):
-    c = make_case(DATA / f"{name}.yaml", tmp_path, solve=True)
+@pytest.mark.parametrize("path", [DATA / "homework.yaml", DATA / "homework_moving.yaml",
+                                  FIXTURES / "spatial_four.yaml"], ids=lambda p: p.stem)
+def test_octave_tables_script_prints_the_results(path, tmp_path):
+    c = make_case(path, tmp_path, solve=True)
     folder = tmp_path / "matlab"
     done = subprocess.run([check.octave(), "--quiet", "--no-history", "--norc",
                            f"{c.names.stem}_tables.m"], cwd=folder, capture_output=True,
@@ -618,5 +639,195 @@ def test_build_with_the_code_format_alone_writes_results_and_code(tmp_path):
     module = check.load_module(out / "code" / "two_link.py")
     results = json.loads((out / "results.json").read_text())
     state = check.assignment_state(load(DATA / "two_link.yaml"))
+    assert check.compare(check.evaluate_python(module, state, list(results["solutions"])),
+                         check.expected(results)) == []
+
+
+# --- spatial arms (a DH table or a URDF file) ---------------------------------------------------
+
+def test_random_states_of_a_spatial_arm(spatial):
+    """A 3-row p̈, revolute angles in (−π, π), a prismatic joint near the assignment's
+    extension, and Jacobians (the Newton–Euler side's) no worse conditioned than the bound."""
+    from derivations.checks import chain_newton_euler as ne
+    a = spatial.assignment
+    states = check.random_states(a)
+    n = a.robot.dof
+    assert states.q.shape == (check.RANDOM_STATES, n) and states.pdd.shape[1] == 3
+    revolute = np.array([j.revolute for j in a.robot.joints])
+    assert np.all(np.abs(states.q[:, revolute]) < np.pi)
+    own = check.assignment_state(a)
+    for j in np.flatnonzero(~revolute):
+        assert np.all(np.abs(states.q[:, j] - own.q[0, j]) <= 0.5)
+    for values, q in zip(states.params, states.q):
+        chain = ne.NumericChain.of(a.robot, {p.symbol: values[name]
+                                             for name, p in a.parameters.items()})
+        assert np.linalg.cond(ne.geometric_jacobian(chain, q)) <= check.MAX_JACOBIAN_CONDITION
+    assert len({tuple(p.values()) for p in states.params}) == check.RANDOM_STATES
+
+
+def _flat(text: str) -> str:
+    """Comments and docstrings as one line of words."""
+    return " ".join(text.replace("#", " ").replace("%", " ").split())
+
+
+def test_the_spatial_files_describe_the_arm(spatial):
+    """The module and the MATLAB files say what the arm is (its table, gravity, tool point)
+    and what a prismatic joint changes in the units; nothing of a planar arm's."""
+    a = spatial.assignment
+    stem = spatial.names.stem
+    text = (spatial.folder / f"{stem}.py").read_text()
+    head = _flat(text.split('"""', 1)[0])
+    prismatic = a.name == "spatial_four"
+    if prismatic:
+        assert "A spatial serial arm of 4 joints (revolute, revolute, prismatic, revolute)" in head
+        assert "modified Denavit-Hartenberg table (Craig" in head
+        assert "Joint 3 (prismatic): a = 1/2, alpha = -pi/2, d = q3, theta = pi/2;" in head
+        assert "(kg m^2; kg m in the row or column of q3, kg in both)" in _flat(text)
+        assert "q, the joint variables (rad; m for q3; 4 entries)" in _flat(text)
+        assert "Joint torques tau per cost (N m; N for q3)" in text
+    else:
+        assert "standard Denavit-Hartenberg table (Spong, Siciliano" in head
+        assert "Joint 1 (revolute): a = 0, alpha = pi/2, d = l1, theta = q1; link 1: mass m1" \
+            in head
+        assert "q, the joint angles (rad, 3 entries)" in text
+    assert "gravity (0, 0, -g) in the base frame" in head
+    assert "tool point acceleration pdd (m/s², 3)" in _flat(text)
+    assert "The Jacobian J(q) of the tool point position: 3×" in text
+    for line in text.splitlines():
+        assert len(line) <= python.WIDTH, line
+    for path in [spatial.folder / f"{stem}.py", *(spatial.folder / "matlab").glob("*.m")]:
+        body = path.read_text(encoding="utf-8")
+        assert "planar" not in body.lower() and " tip" not in body, path
+    params = (spatial.folder / "matlab" / f"{stem}_params.m").read_text(encoding="ascii")
+    assert "%   A spatial serial arm of" in params and "A spatial serial arm" in _flat(params)
+    for name in a.parameters:
+        assert f"values.{name} = " in params
+    solver = (spatial.folder / "matlab" / f"{stem}_joint.m").read_text(encoding="ascii")
+    assert "K = [H, -J'; J, zeros(3)];" in solver and "pdd (m/s^2, 3 entries)" in _flat(solver)
+
+
+def test_a_spatial_solver_takes_a_3_row_task(spatial):
+    m = spatial.module
+    a = spatial.assignment
+    n = a.robot.dof
+    values = {name: 1.0 for name, p in a.parameters.items() if p.value is None}
+    q, qd = np.linspace(0.2, 0.8, n), np.linspace(-0.5, 0.5, n)
+    qdd, tau, lam = m.solve_joint(q, qd, [0.1, 0.2, 0.3], values)
+    assert qdd.shape == tau.shape == (n,) and lam.shape == (3,)
+    np.testing.assert_allclose(m.J(q, values) @ qdd + m.Jdot_qd(q, qd, values), [0.1, 0.2, 0.3],
+                               atol=1e-12)
+    with pytest.raises(ValueError, match="pdd must have 3 entries"):
+        m.solve_joint(q, qd, [0.1, 0.2], values)
+
+
+def test_the_spatial_module_docstring_example_runs(spatial):
+    if spatial.module.PARAMS and None in spatial.module.PARAMS.values():
+        assert ">>>" not in spatial.module.__doc__  # every call must give a parameter
+        return
+    runner = doctest.DocTestRunner()
+    (test,) = [t for t in doctest.DocTestFinder().find(spatial.module)
+               if t.name == spatial.module.__name__]
+    assert test.examples
+    runner.run(test)
+    assert runner.failures == 0
+
+
+def _negate_M23(routine):
+    def broken(name, matrix, *args):
+        if name == "M":
+            matrix = matrix.copy()
+            matrix[1, 2], matrix[2, 1] = -matrix[1, 2], -matrix[2, 1]
+        return routine(name, matrix, *args)
+    return broken
+
+
+def _swap_rows(which):
+    def breaker(routine):
+        def broken(name, matrix, *args):
+            if name == which:
+                matrix = matrix.copy()
+                matrix.row_swap(0, 1)
+            return routine(name, matrix, *args)
+        return broken
+    return breaker
+
+
+def _negate(which):
+    def breaker(routine):
+        def broken(name, matrix, *args):
+            return routine(name, -matrix if name == which else matrix, *args)
+        return broken
+    return breaker
+
+
+SPATIAL_MUTATIONS = {
+    "M23 and M32 of the wrong sign (M stays symmetric)": _negate_M23,
+    "g of the wrong sign": _negate("g"),
+    "J's x and y rows swapped": _swap_rows("J"),
+    "J̇q̇'s x and y swapped": _swap_rows("Jdot_qd"),
+    "p of the wrong sign": _negate("p"),
+    "C symmetrised": _symmetric_C,
+}
+
+
+@pytest.mark.parametrize("mutation", sorted(SPATIAL_MUTATIONS))
+def test_checks_catch_a_broken_spatial_generator(mutation, spatial, monkeypatch, tmp_path):
+    monkeypatch.setattr(common, "routine", SPATIAL_MUTATIONS[mutation](common.routine))
+    write(spatial, tmp_path, code_version="test")
+    problems = check.check_python(tmp_path / spatial.names.python_file, spatial.assignment,
+                                  spatial.model, spatial.results, cases=10)
+    assert problems, mutation
+
+
+@pytest.mark.parametrize("old, new", [
+    ("K = np.block([[H, -Jq.T]", "K = np.block([[H, Jq.T]"),       # λ of the wrong sign
+    ("_vector(pdd, 3, \"pdd\")", "[*_vector(pdd, 3, \"pdd\")[:2], 0.0]"),  # p̈ without z
+])
+def test_checks_catch_a_broken_spatial_solver(old, new, spatial, tmp_path):
+    file = spatial.names.python_file
+    text = (spatial.folder / file).read_text()
+    assert old in text
+    (tmp_path / file).write_text(text.replace(old, new))
+    problems = check.check_python(tmp_path / file, spatial.assignment, spatial.model,
+                                  spatial.results, cases=10)
+    assert problems
+
+
+@needs_octave
+@pytest.mark.parametrize("function, old, new", [
+    ("M", ", M22, M23", ", M22, -M23"),
+    ("joint", "lambda = z(", "lambda = -z("),
+    ("Jdot_qd", "Jdot_qd = [Jdot_qd1; Jdot_qd2; Jdot_qd3];",
+     "Jdot_qd = [Jdot_qd1; Jdot_qd2; 0];"),
+])
+def test_octave_checks_catch_broken_spatial_matlab(function, old, new, spatial, tmp_path):
+    import shutil
+    folder = tmp_path / "matlab"
+    shutil.copytree(spatial.folder / "matlab", folder)
+    path = folder / f"{spatial.names.stem}_{function}.m"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    states = check.random_states(spatial.assignment, 5)
+    want = check.reference(spatial.assignment, states, spatial.model)
+    got = check.evaluate_octave(folder, spatial.names.stem, spatial.solvers, states)
+    assert agree(got, want, spatial.assignment, states) != []
+
+
+def test_build_with_the_code_format_alone_takes_a_spatial_arm(tmp_path):
+    """`build --formats code` reads a DH table (the report formats do not yet) and writes its
+    results and its checked code."""
+    from derivations.compute import Options
+    from derivations.pipeline import ReportOptions, build
+    out = tmp_path / "four"
+    logged = []
+    built = build(FIXTURES / "spatial_four.yaml", out, Options(random_cases=-1, motion=False),
+                  ReportOptions(formats=("code",)), log=logged.append)
+    assert built == {"en": {"code": out / "code"}}
+    assert any(re.match(r"code +[\d.]+ s  12 files, checked at the assignment's state and at "
+                        r"100 random states", line) for line in logged)
+    module = check.load_module(out / "code" / "spatial_four.py")
+    results = json.loads((out / "results.json").read_text())
+    state = check.assignment_state(load(FIXTURES / "spatial_four.yaml", tables=True))
     assert check.compare(check.evaluate_python(module, state, list(results["solutions"])),
                          check.expected(results)) == []
