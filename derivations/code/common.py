@@ -9,6 +9,7 @@ on q̈ or on τ; the solvers solve the report's KKT system numerically from M, C
 from __future__ import annotations
 
 import dataclasses
+import heapq
 import keyword
 import re
 import unicodedata
@@ -19,18 +20,24 @@ import sympy as sp
 
 from ..notation import cost_letters
 from ..spec.assignment import Assignment, Cost
+from ..spec.chain import Chain
 from ..symbolic.model import Model
 from .names import MODEL, Names, NameClash, names as _names
 
-TITLES = {
+TITLES = {  # {point}: the tip of a planar arm, the tool point of a spatial one
     "M": "inertia matrix M(q)",
     "C": "Coriolis matrix C(q, q̇) (from the Christoffel symbols of M)",
     "g": "gravity vector g(q)",
-    "J": "Jacobian J(q) of the tip position",
-    "Jdot_qd": "drift J̇(q, q̇) q̇ of the tip acceleration",
-    "p": "tip position p(q)",
+    "J": "Jacobian J(q) of the {point} position",
+    "Jdot_qd": "drift J̇(q, q̇) q̇ of the {point} acceleration",
+    "p": "{point} position p(q)",
 }
-UNITS = {"M": "kg m^2", "C": "kg m^2/s", "g": "N m", "J": "m", "Jdot_qd": "m/s^2", "p": "m"}
+UNITS = {"M": "kg m^2", "C": "kg m^2/s", "g": "N m", "J": "m", "Jdot_qd": "m/s^2", "p": "m",
+         "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m"}
+# The units where a prismatic joint's variable (m) takes the place of an angle (rad): in its
+# row or column, and where two such cross.
+PRISMATIC_UNITS = {"M": ("kg m", "kg"), "C": ("kg m/s", "kg/s"), "g": ("N",), "J": ("1",),
+                   "q": ("m",), "qd": ("m/s",), "qdd": ("m/s^2",), "tau": ("N",)}
 # Names the generated code uses for itself, or that Python or MATLAB reserve: a parameter with
 # one of these names gets a trailing '_' in the code (its key in `params` stays its own).
 OWN = {"q", "qd", "pdd", "params", "values", "n", "A", "M", "J", "W", "H", "f", "K", "z", "h",
@@ -76,10 +83,6 @@ class Routine:
     symmetric: bool
 
     @property
-    def title(self) -> str:
-        return TITLES[self.name]
-
-    @property
     def is_vector(self) -> bool:
         return self.shape[1] == 1
 
@@ -116,6 +119,33 @@ class Plan:
     pdd: tuple[sp.Expr, ...] | None   # None where p̈ depends on a parameter without a value
     routines: tuple[Routine, ...]     # in the order of names.MODEL
     costs: tuple[CostPlan, ...]
+    rows: int = 2                     # of the task: p̈ and λ (2 planar, 3 spatial)
+    prismatic: tuple[str, ...] = ()   # the variables of prismatic joints (q3)
+    arm: tuple[str, ...] = ()         # what a spatial arm is, sentence by sentence (ASCII)
+
+    @property
+    def point(self) -> str:
+        """What the task moves: the tip of a planar arm, the tool point of a spatial one."""
+        return "tool point" if self.arm else "tip"
+
+    def title_of(self, name: str, titles: dict[str, str] = TITLES) -> str:
+        return titles[name].format(point=self.point)
+
+    def units(self, key: str) -> str:
+        """The unit of M, C, g, J, Jdot_qd, p or q, qd, qdd, tau, and where a prismatic joint
+        changes it: "N m (N for q3)"."""
+        unit = UNITS[key]
+        if not self.prismatic or key not in PRISMATIC_UNITS:
+            return unit
+        which = " and ".join(self.prismatic)
+        one, *both = PRISMATIC_UNITS[key]
+        if key in ("M", "C"):
+            return (f"{unit}; {one} in the row or column of {which}"
+                    + (f", {both[0]} where two of them cross" if len(self.prismatic) > 1
+                       else f", {both[0]} in both"))
+        if key == "J":
+            return f"{unit}; {one} in the column of {which}"
+        return f"{unit}; {one} for {which}"
 
     @property
     def missing(self) -> tuple[str, ...]:
@@ -137,10 +167,48 @@ def plan(assignment: Assignment, model: Model, *, code_version: str, source: str
     letters = cost_letters([c.id for c in a.costs])
     costs = tuple(_cost(c, letters[c.id], named, parameters, local) for c in a.costs)
     pdd = tuple(sp.sympify(e).xreplace(a.values) for e in a.pdd)
+    spatial = isinstance(a.robot, Chain)
     return Plan(names=named, name=a.name, title=a.title, source=source, sha256=a.sha256,
                 code_version=code_version, n=model.dof, parameters=parameters, q=a.q, qd=a.qd,
                 pdd=None if any(e.free_symbols for e in pdd) else pdd, routines=routines,
-                costs=costs)
+                costs=costs, rows=model.J.rows,
+                prismatic=tuple(f"q{i + 1}" for i, j in enumerate(a.robot.joints)
+                                if not j.revolute) if spatial else (),
+                arm=tuple(describe(a.robot)) if spatial else ())
+
+
+CONVENTIONS = {
+    "standard": "a standard Denavit-Hartenberg table (Spong, Siciliano: joint i turns about or "
+                "slides along z_(i-1), frame i at the far end of link i)",
+    "modified": "a modified Denavit-Hartenberg table (Craig: joint i turns about or slides "
+                "along z_i, a and alpha on its row those of the link before it)",
+    "urdf": "the serial chain of a URDF file (each joint placed by its origins, x y z then "
+            "roll pitch yaw, and turning about or sliding along its axis)",
+}
+
+
+def describe(chain: Chain):
+    """The sentences that say what a spatial arm is: its joints, gravity, tool point, and each
+    joint's row and link, as the assignment gives them (ASCII, for both languages' files)."""
+    text = lambda e: sp.sstr(sp.sympify(e))  # noqa: E731
+    vector = lambda v: "(" + ", ".join(text(x) for x in v) + ")"  # noqa: E731
+    n = chain.dof
+    yield (f"A spatial serial arm of {n} joints ({', '.join(j.type for j in chain.joints)}), "
+           f"given as {CONVENTIONS[chain.convention]}; gravity {vector(chain.gravity)} in the "
+           f"base frame; the tool point {vector(chain.tool)} in frame {n}.")
+    for i, j in enumerate(chain.joints, 1):
+        q = f"q{i}"
+        if chain.convention == "urdf":
+            placed = "; ".join(f"xyz {vector(o[:3])} rpy {vector(o[3:])}" for o in j.origins)
+            row = (f"placed by {placed or 'no origin'}, "
+                   f"{'turning about' if j.revolute else 'sliding along'} {vector(j.axis)} by {q}")
+        else:
+            theta = text(j.theta + sp.Symbol(q)) if j.revolute else text(j.theta)
+            d = text(j.d) if j.revolute else text(j.d + sp.Symbol(q))
+            row = f"a = {text(j.a)}, alpha = {text(j.alpha)}, d = {d}, theta = {theta}"
+        inertia = "[" + ", ".join(vector(j.inertia.row(k)) for k in range(3)) + "]"
+        yield (f"Joint {i} ({j.type}): {row}; link {i}: mass {text(j.mass)}, centre of mass "
+               f"{vector(j.com)} and inertia {inertia} about it, in frame {i}.")
 
 
 def _parameters(a: Assignment):
@@ -230,27 +298,71 @@ def _trigonometric(exprs, q, wide: bool) -> dict[sp.Expr, tuple[sp.Symbol, tuple
 def _cse(exprs: list[sp.Expr]) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     """sympy.cse, then each temporary put back where naming it does not pay: a temporary used
     once, or one that saves no more than two operations in all (3*x0, l/2), reads worse as a
-    name than as what it is."""
+    name than as what it is. The first such temporary goes back, then the first of those left,
+    until none is; each step recounts only the expressions it changes (a seven-joint arm's C
+    has thousands of temporaries, and recounting them all at every step takes hours)."""
     taken = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     symbols = sp.numbered_symbols("x", exclude=taken)
     temporaries, reduced = sp.cse(exprs, symbols=symbols, order="canonical")
-    changed = True
-    while changed:
-        changed = False
-        uses = Counter(s for e in [*(e for _, e in temporaries), *reduced]
-                       for s in _symbols_with_multiplicity(e))
-        for k, (s, e) in enumerate(temporaries):
-            if uses[s] <= 1 or sp.count_ops(e) * (uses[s] - 1) <= 2:
-                rest = temporaries[:k] + temporaries[k + 1:]
-                temporaries = [(t, v.xreplace({s: e})) for t, v in rest]
-                reduced = [r.xreplace({s: e}) for r in reduced]
-                changed = True
-                break
+    order = [s for s, _ in temporaries]
+    index = {s: k for k, s in enumerate(order)}
+    # every expression by its key: a temporary, or the position of an entry
+    value: dict = {s: e for s, e in temporaries} | dict(enumerate(reduced))
+    counts = {key: _occurrences(e, index) for key, e in value.items()}
+    uses: Counter = Counter()
+    where: dict = {s: set() for s in order}  # temporary -> the keys of the expressions it is in
+    for key, c in counts.items():
+        uses.update(c)
+        for t in c:
+            where[t].add(key)
+    ops: dict = {}  # count_ops of a temporary's expression, while it stays the same
+
+    def back(s) -> bool:
+        if uses[s] <= 1:
+            return True
+        if s not in ops:
+            ops[s] = sp.count_ops(value[s])
+        return ops[s] * (uses[s] - 1) <= 2
+
+    candidates = [k for k, s in enumerate(order) if back(s)]
+    while candidates:
+        s = order[heapq.heappop(candidates)]
+        if s not in value or not back(s):
+            continue  # put back already, or no longer worth it
+        e = value.pop(s)
+        own = counts.pop(s)
+        uses.subtract(own)
+        for t in own:
+            where[t].discard(s)
+        changed = set(own)
+        for key in where.pop(s):
+            value[key] = value[key].xreplace({s: e})
+            old, new = counts[key], _occurrences(value[key], index)
+            uses.subtract(old)
+            uses.update(new)
+            for t in old.keys() - new.keys() - {s}:
+                where[t].discard(key)
+            for t in new.keys() - old.keys():
+                where[t].add(key)
+            counts[key] = new
+            changed |= old.keys() | new.keys()
+            if key in index:  # a temporary: its own count_ops changed
+                ops.pop(key, None)
+                changed.add(key)
+        for t in changed:
+            if t in value and back(t):
+                heapq.heappush(candidates, index[t])
+    kept = [s for s in order if s in value]
     # renumber what is left x0, x1, … in order
     fresh = sp.numbered_symbols("x", exclude=taken)
-    rename = {s: next(fresh) for s, _ in temporaries}
-    return ([(rename[s], e.xreplace(rename)) for s, e in temporaries],
-            [r.xreplace(rename) for r in reduced])
+    rename = {s: next(fresh) for s in kept}
+    return ([(rename[s], value[s].xreplace(rename)) for s in kept],
+            [value[i].xreplace(rename) for i in range(len(reduced))])
+
+
+def _occurrences(e: sp.Expr, temporaries) -> Counter:
+    """How often each of `temporaries` occurs in e's tree."""
+    return Counter(s for s in _symbols_with_multiplicity(e) if s in temporaries)
 
 
 def _symbols_with_multiplicity(e: sp.Expr):
