@@ -124,7 +124,7 @@ def build(assignment: Path, out: Path, options: Options = Options(),
     report = replace(report, formats=tuple(f for f in report.formats if f != CODE))
     digest = inputs_digest(Path(assignment), options)
     previous = reusable(out, digest)
-    a = load(assignment, tables=not report.formats) if previous is None or code else None
+    a = load(assignment) if previous is None or code else None
     executor = None
     if previous is None and report.formats:
         # Forked before any thread starts (nothing else in a build forks).

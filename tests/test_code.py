@@ -74,6 +74,8 @@ DATA_CASES = ("homework", "homework_moving", "two_link")
 # number given (solved exactly, with results.json); an RRR elbow as a standard table whose
 # parameters all lack values (from the model alone, checked at random values).
 SPATIAL_CASES = {"spatial_four": True, "spatial_elbow": False}
+SPATIAL_FILES = {"spatial_four": ROOT / "data" / "spatial_four.yaml",
+                 "spatial_elbow": ROOT / "tests" / "fixtures" / "spatial_elbow.yaml"}
 
 
 @dataclasses.dataclass
@@ -98,7 +100,7 @@ class Case:
 
 
 def make_case(path: Path, folder: Path, *, solve: bool) -> Case:
-    a = load(path, tables=True)
+    a = load(path)
     if solve:
         d = derivation(a)
         results = json.loads(json.dumps(to_json(d)))
@@ -119,7 +121,7 @@ def case(request, tmp_path_factory):
         path = tmp_path_factory.mktemp("untuned") / "four-params.yaml"
         path.write_text(UNTUNED)
     elif request.param in SPATIAL_CASES:
-        path = FIXTURES / f"{request.param}.yaml"
+        path = SPATIAL_FILES[request.param]
     else:
         path = DATA / f"{request.param}.yaml"
     return make_case(path, tmp_path_factory.mktemp("code"), solve=request.param in DATA_CASES
@@ -129,7 +131,7 @@ def case(request, tmp_path_factory):
 @pytest.fixture(scope="module", params=list(SPATIAL_CASES))
 def spatial(request, tmp_path_factory):
     """A spatial arm and its generated code, as `case` makes them."""
-    return make_case(FIXTURES / f"{request.param}.yaml", tmp_path_factory.mktemp("spatial"),
+    return make_case(SPATIAL_FILES[request.param], tmp_path_factory.mktemp("spatial"),
                      solve=SPATIAL_CASES[request.param])
 
 
@@ -263,7 +265,7 @@ def test_octave_equals_the_results_at_the_assignment_state(case):
 
 @needs_octave
 @pytest.mark.parametrize("path", [DATA / "homework.yaml", DATA / "homework_moving.yaml",
-                                  FIXTURES / "spatial_four.yaml"], ids=lambda p: p.stem)
+                                  SPATIAL_FILES["spatial_four"]], ids=lambda p: p.stem)
 def test_octave_tables_script_prints_the_results(path, tmp_path):
     c = make_case(path, tmp_path, solve=True)
     folder = tmp_path / "matlab"
@@ -814,20 +816,19 @@ def test_octave_checks_catch_broken_spatial_matlab(function, old, new, spatial, 
     assert agree(got, want, spatial.assignment, states) != []
 
 
-def test_build_with_the_code_format_alone_takes_a_spatial_arm(tmp_path):
-    """`build --formats code` reads a DH table (the report formats do not yet) and writes its
-    results and its checked code."""
+def test_build_with_the_code_format_takes_a_spatial_arm(tmp_path):
+    """`build --formats code` reads a DH table and writes its results and its checked code."""
     from derivations.compute import Options
     from derivations.pipeline import ReportOptions, build
     out = tmp_path / "four"
     logged = []
-    built = build(FIXTURES / "spatial_four.yaml", out, Options(random_cases=-1, motion=False),
+    built = build(SPATIAL_FILES["spatial_four"], out, Options(random_cases=-1, motion=False),
                   ReportOptions(formats=("code",)), log=logged.append)
     assert built == {"en": {"code": out / "code"}}
     assert any(re.match(r"code +[\d.]+ s  12 files, checked at the assignment's state and at "
                         r"100 random states", line) for line in logged)
     module = check.load_module(out / "code" / "spatial_four.py")
     results = json.loads((out / "results.json").read_text())
-    state = check.assignment_state(load(FIXTURES / "spatial_four.yaml", tables=True))
+    state = check.assignment_state(load(SPATIAL_FILES["spatial_four"]))
     assert check.compare(check.evaluate_python(module, state, list(results["solutions"])),
                          check.expected(results)) == []
