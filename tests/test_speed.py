@@ -1,6 +1,7 @@
 """What makes deriving and printing fast leaves every expression and every printed byte as
-sympy's own functions make them: the remembered factoring (`symbolic.terms`), the printers
-shared by every quantity (`notation`), and the progress lines of the slow stages."""
+sympy's own functions make them: the remembered factoring (`symbolic.terms`), the factoring
+that knows a polynomial of degree one irreducible (`symbolic.factoring`), the printers shared
+by every quantity (`notation`), and the progress lines of the slow stages."""
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 from sympy.core.cache import clear_cache
@@ -9,7 +10,7 @@ from sympy.printing.latex import LatexPrinter
 from derivations import notation
 from derivations.compute import Options, compute
 from derivations.spec.assignment import load
-from derivations.symbolic import terms
+from derivations.symbolic import factoring, terms
 from derivations.symbolic.derivation import derivation
 from tests.conftest import HOMEWORK, ROOT
 
@@ -92,6 +93,37 @@ def test_a_product_with_radicals_is_tidied_to_its_value(a, b):
     out reduces √2·√2): the form may differ from the expansion's, the value does not."""
     from derivations.symbolic.solutions import tidy_product
     assert sp.simplify(tidy_product(a, b) - a * b) == 0
+
+
+big = st.integers(-10**40, 10**40).filter(bool)
+linear = st.builds(lambda a, b, c, d, k, v, w: (a * v * w + b * v + c * w + d) * k,
+                   big, big, big, big, st.integers(-6, 6).filter(bool),
+                   st.sampled_from([x, y, sp.Dummy("r")]), st.sampled_from([y, z]))
+reducible = st.builds(lambda a, b, c, d: sp.expand((a * x + b) * (c * y + d)), big, big, big, big)
+
+
+@settings(max_examples=60)
+@given(st.one_of(linear, reducible, quotients([x, y, z])),
+       st.one_of(linear, quotients([x, y]), st.integers(1, 10**30)),
+       st.integers(-3, 3).filter(bool))
+def test_factoring_is_sympys(p, q, k):
+    """Bilinear polynomials of long coefficients (the solutions of a URDF's arm: factor() has
+    them irreducible by Gauss's lemma), their multiples and powers, and any other quotient
+    (sympy's own way): what sympy.factor makes of them."""
+    e = p**k / q
+    assert sp.srepr(factoring.factor(e)) == sp.srepr(sp.factor(e))
+
+
+def test_a_bilinear_polynomial_of_long_coefficients_is_factored_at_once():
+    """sympy's multivariate factoring searches for a prime past the Mignotte bound first:
+    seconds for coefficients of a hundred digits; degree one in a variable needs none."""
+    import time
+    a, b, c, d = (sp.Integer(10**150 + 7 * k + 3) for k in range(4))
+    e = (a * x * y + b * x + c * y + d) / (10**90 + 1)
+    began = time.process_time()
+    got = factoring.factor(e)
+    assert time.process_time() - began < 0.5
+    assert sp.srepr(got) == sp.srepr(sp.factor(e))
 
 
 def test_clear_cache_empties_the_memo():

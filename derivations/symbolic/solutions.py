@@ -28,6 +28,7 @@ from .. import budget
 from ..notation import text
 from ..spec.assignment import Assignment, Cost
 from . import decimals, fields, terms
+from .factoring import factor
 from .model import State, absolute_map
 
 SIZE_BUDGET = 400  # operations; past this an exact form is shown as decimals in the report
@@ -761,7 +762,7 @@ def tidy(e: sp.Expr) -> sp.Expr:
     radicals = _radicals(e)
     dummies = {r: sp.Dummy() for r in radicals}
     back = {d: r for r, d in dummies.items()}
-    return _shorter(sp.factor(e.xreplace(dummies)).xreplace(back))
+    return _shorter(factor(e.xreplace(dummies)).xreplace(back))
 
 
 def tidy_product(a: sp.Expr, b: sp.Expr) -> sp.Expr:
@@ -780,7 +781,7 @@ def _factored(e: sp.Expr) -> sp.Expr:
     """sp.factor(e) with its radicals held as symbols (√2 is no variable to factor over)."""
     dummies = {r: sp.Dummy() for r in _radicals(e)}
     back = {d: r for r, d in dummies.items()}
-    return sp.factor(e.xreplace(dummies)).xreplace(back)
+    return factor(e.xreplace(dummies)).xreplace(back)
 
 
 def _shorter(e: sp.Expr) -> sp.Expr:
