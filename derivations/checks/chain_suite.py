@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import functools
 import time
+from fractions import Fraction
 
 import numpy as np
 import sympy as sp
@@ -141,7 +142,13 @@ class Polynomials:
     """A chain's model evaluated in floating point at many states, as the polynomials in
     cos q_i, sin q_i (a prismatic joint's q_i) and q̇_i that its entries are: each entry's
     terms as an array of exponents and one of coefficients. lambdify compiles the entries to
-    Python instead, and a seven-joint arm's C is past what Python's compiler can nest."""
+    Python instead, and a seven-joint arm's C is past what Python's compiler can nest.
+
+    The entries are read term by term (symbolic.chain gives them multiplied out: sums of a
+    rational times powers of those and of the parameters), the parameters' values and like
+    terms collected exactly; an entry of any other form goes through sympy's Poly. Either
+    way, each coefficient is the double nearest to its exact value, the terms in Poly's
+    order."""
 
     NAMES = ("M", "C", "g", "p", "J", "Jdot_qd")
 
@@ -154,11 +161,47 @@ class Polynomials:
         for i, r in enumerate(self.revolute):
             to |= {sp.cos(q[i]): c[i], sp.sin(q[i]): s_[i]} if r else {q[i]: c[i]}
             to[qd[i]] = v[i]
+        self._index = {x: self.symbols.index(d) for x, d in to.items()}
+        self._values, self._numbers = values, {}
         self.shapes, self.entries = {}, {}
         for name in self.NAMES:
-            m = getattr(model, name).xreplace(values)
+            m = getattr(model, name)
             self.shapes[name] = m.shape
-            self.entries[name] = [self._terms(e.xreplace(to)) for e in m]
+            self.entries[name] = [self._read(e) or self._terms(e.xreplace(values).xreplace(to))
+                                  for e in m]
+
+    def _read(self, e: sp.Expr):
+        """e's terms read off its sum of products, None where it is not such a sum."""
+        collected: dict = {}
+        width = len(self.symbols)
+        for term in sp.Add.make_args(e):
+            coeff, factors = term.as_coeff_mul()
+            if not coeff.is_Rational:
+                return None
+            c = Fraction(coeff.p, coeff.q)
+            monom = [0] * width
+            for f in factors:
+                base, exp = f.as_base_exp()
+                k = self._index.get(base)
+                if k is not None and exp.is_Integer and exp > 0:
+                    monom[k] += int(exp)
+                    continue
+                number = self._number(f)
+                if number is None:
+                    return None
+                c *= number
+            key = tuple(monom)
+            collected[key] = collected.get(key, 0) + c
+        terms = sorted(((m, c) for m, c in collected.items() if c), reverse=True)
+        return (np.array([m for m, _ in terms], dtype=float).reshape(-1, width),
+                np.array([float(c) for _, c in terms], dtype=float))
+
+    def _number(self, f: sp.Expr):
+        """A factor free of the joints at the parameters' values, if rational."""
+        if f not in self._numbers:
+            x = f.xreplace(self._values)
+            self._numbers[f] = Fraction(x.p, x.q) if x.is_Rational else None
+        return self._numbers[f]
 
     def _terms(self, e: sp.Expr):
         poly = sp.Poly(sp.expand(e), *self.symbols)
