@@ -72,6 +72,7 @@ class _Algebra:
         self.s = [gens[self._dummy(sp.sin(q[i]))] if self.revolute[i] else None
                   for i in range(n)]
         self.slide = [None if self.revolute[i] else gens[q[i]] for i in range(n)]
+        self._atoms = [self._back.get(x, x) for x in self.ring.symbols]
         self._relations = {self.ring.symbols.index(x): self.ring.from_expr(r) if r != 0 else
                            self.ring.zero for x, r in self._squares.items()}
 
@@ -133,7 +134,7 @@ class _Algebra:
         return self.reduced(p.diff(self.s[i]) * self.c[i] - p.diff(self.c[i]) * self.s[i])
 
     def expr(self, p) -> sp.Expr:
-        e = p.as_expr().xreplace(self._back)
+        e = p.as_expr(*self._atoms)  # made with cos q_i, sin q_i, √2 at once: no xreplace
         if any(m[k] for m in p.itermonoms() for k in self._numbers):
             return sp.expand(e)  # √3·√3 = 3, and the terms it makes alike collected
         return e
