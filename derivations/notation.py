@@ -133,12 +133,7 @@ def _memoised(printer):
 
 @lru_cache(maxsize=1)
 def _printer():
-    from sympy.printing.latex import LatexPrinter
-    from .symbolic import decimals
-
-    class Printer(LatexPrinter):
-        def _print_Float(self, expr):
-            return decimals.latex(expr)
+    from .printer import Printer
     return Printer
 
 

@@ -150,6 +150,17 @@ def test_the_shared_printers_print_as_sympys_own(derived):
     assert notation.latex(d.model.C) == fresh.doprint(d.model.C)
 
 
+def test_a_spatial_model_prints_as_with_sympys_printer():
+    """The terms of a multiplied-out spatial model, of rational coefficients of either sign
+    (whose sign `printer.minus` reads off), print as sympy's LatexPrinter prints them."""
+    from derivations.symbolic import chain
+    model = chain.derive(load(ROOT / "tests" / "fixtures" / "spatial_four.yaml",
+                              tables=True).robot)
+    for m in (model.M, model.C, model.Jdot_qd):
+        assert notation.latex(m) == LatexPrinter(dict(
+            notation.SETTINGS, symbol_names=notation.symbol_names(m))).doprint(m)
+
+
 def test_the_steps_and_the_printing_have_progress_lines():
     """Each stage of `results` that can take seconds says how long it took."""
     lines: list[str] = []
