@@ -72,8 +72,8 @@ def _shared_text():
 
 @lru_cache(maxsize=1)
 def _shared_repr():
-    from sympy.printing.repr import ReprPrinter
-    return _memoised(ReprPrinter())
+    from .printer import Repr
+    return _memoised(Repr())
 
 
 @lru_cache(maxsize=1)

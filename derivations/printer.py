@@ -1,18 +1,21 @@
-"""The LaTeX printer of `notation`: sympy's, with the sign of a product read off its
-rational coefficient.
+"""The LaTeX and srepr printers of `notation`: sympy's, with the sign of a product read off
+its rational coefficient.
 
-sympy's LatexPrinter asks each term of a sum `could_extract_minus_sign()`, which for a product
-forms its negation and asks the coefficient `is_extended_negative`: for a number just made (the
-coefficients of a multiplied-out model are all distinct), sympy's assumptions deduce every fact
-about it first, 0.2 ms a term, twice (the sum asks, then the product). A seven-joint arm's C has
-47,000 terms: most of printing it. `_print_Add` and `_print_Mul` below are sympy's (1.14,
-`sympy.printing.latex`, BSD licence), with that question answered by `minus` instead, the
-same answer (tests compare the printed LaTeX with sympy's printer's).
+sympy's LatexPrinter asks each term of a sum `could_extract_minus_sign()`, and both printers
+order a product's factors by `as_ordered_factors()`; each asks the coefficient
+`is_extended_negative`, and for a number just made (the coefficients of a multiplied-out model
+are all distinct) sympy's assumptions deduce every fact about it first: 0.2 ms a term, three or
+four times a term. A seven-joint arm's C has 47,000 terms: most of printing it.
+`LatexPrinter._print_Add` and `_print_Mul` and `ReprPrinter._print_Mul` below are sympy's
+(1.14, `sympy.printing.latex` and `.repr`, BSD licence), with that question answered by
+`minus` and `ordered_factors` instead, the same answers (tests compare the printed LaTeX and
+srepr with sympy's printers').
 """
 from __future__ import annotations
 
 from sympy import Mul, Number, Pow, S
 from sympy.printing.latex import LatexPrinter, _between_two_numbers_p
+from sympy.printing.repr import ReprPrinter
 from sympy.simplify import fraction
 from sympy.utilities.iterables import sift
 
@@ -32,6 +35,36 @@ def minus(expr) -> bool:
         if c.is_Rational and expr.args[1] is not S.ComplexInfinity:
             return c.p < 0
     return expr.could_extract_minus_sign()
+
+
+def ordered_factors(expr) -> list:
+    """expr.as_ordered_factors(): for a commutative product of a rational coefficient, its
+    factors with −1 split off a negative coefficient, sorted by sort_key.
+
+    >>> from sympy.abc import x, y
+    >>> ordered_factors(-3 * y * x / 2)
+    [-1, 3/2, x, y]
+    """
+    if expr.is_Mul and expr.is_commutative and expr.args[0].is_Rational:
+        c = list(expr.args)
+        if c[0].p < 0 and c[0] is not S.NegativeOne:
+            c[:1] = [S.NegativeOne, -c[0]]
+        c.sort(key=lambda e: e.sort_key())
+        return c
+    return expr.as_ordered_factors()
+
+
+class Repr(ReprPrinter):
+    def _print_Mul(self, expr, order=None):
+        if self.order not in ('old', 'none'):
+            args = ordered_factors(expr)
+        else:
+            # use make_args in case expr was something like -x -> x
+            args = Mul.make_args(expr)
+
+        args = map(self._print, args)
+        clsname = type(expr).__name__
+        return clsname + "(%s)" % ", ".join(args)
 
 
 class Printer(LatexPrinter):
@@ -66,7 +99,7 @@ class Printer(LatexPrinter):
                 return str(self._print(expr))
             else:
                 if self.order not in ('old', 'none'):
-                    args = expr.as_ordered_factors()
+                    args = ordered_factors(expr)
                 else:
                     args = list(expr.args)
 

@@ -152,13 +152,15 @@ def test_the_shared_printers_print_as_sympys_own(derived):
 
 def test_a_spatial_model_prints_as_with_sympys_printer():
     """The terms of a multiplied-out spatial model, of rational coefficients of either sign
-    (whose sign `printer.minus` reads off), print as sympy's LatexPrinter prints them."""
+    (whose sign `printer.minus` and `printer.ordered_factors` read off), print as sympy's
+    LatexPrinter and srepr print them."""
     from derivations.symbolic import chain
     model = chain.derive(load(ROOT / "tests" / "fixtures" / "spatial_four.yaml",
                               tables=True).robot)
     for m in (model.M, model.C, model.Jdot_qd):
         assert notation.latex(m) == LatexPrinter(dict(
             notation.SETTINGS, symbol_names=notation.symbol_names(m))).doprint(m)
+        assert [notation.srepr(e) for e in m] == [sp.srepr(e) for e in m]
 
 
 def test_the_steps_and_the_printing_have_progress_lines():
