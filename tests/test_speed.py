@@ -10,7 +10,7 @@ from sympy.printing.latex import LatexPrinter
 from derivations import notation
 from derivations.compute import Options, compute
 from derivations.spec.assignment import load
-from derivations.symbolic import factoring, terms
+from derivations.symbolic import canonical, factoring, terms
 from derivations.symbolic.derivation import derivation
 from tests.conftest import HOMEWORK, ROOT
 
@@ -161,6 +161,49 @@ def test_a_spatial_model_prints_as_with_sympys_printer():
         assert notation.latex(m) == LatexPrinter(dict(
             notation.SETTINGS, symbol_names=notation.symbol_names(m))).doprint(m)
         assert [notation.srepr(e) for e in m] == [sp.srepr(e) for e in m]
+
+
+RING, *GENERATORS = sp.ring("a b c d e", sp.QQ)
+ATOMS_OF_A_CHAIN = [sp.cos(x), sp.sin(x), sp.cos(y), y, sp.Symbol("qd1", real=True)]
+polynomial_terms = st.lists(st.tuples(st.lists(st.integers(0, 3), min_size=5, max_size=5),
+                                      st.fractions(-20, 20, max_denominator=9)), max_size=12)
+
+
+def _same(a: sp.Expr, b: sp.Expr) -> bool:
+    """Equal, argument for argument, down to the leaves."""
+    return type(a) is type(b) and a == b and (a.is_Atom or (
+        len(a.args) == len(b.args) and all(_same(u, v) for u, v in zip(a.args, b.args))))
+
+
+@settings(max_examples=80)
+@given(polynomial_terms)
+def test_a_polynomial_is_made_as_sympys_add_and_mul_make_it(monomials):
+    """Sums of rational multiples of powers of a chain's atoms (cos q_i, sin q_i, a slide's
+    q_i, q̇_i), a constant and ±1 coefficients among them: the very expression as_expr makes."""
+    p = RING.from_dict({tuple(m): sp.QQ(c.numerator, c.denominator) for m, c in monomials
+                        if c} or {(0,) * 5: sp.QQ(0)})
+    assert _same(canonical.Terms(ATOMS_OF_A_CHAIN).expr(p), p.as_expr(*ATOMS_OF_A_CHAIN))
+
+
+def test_the_random_tables_entries_are_as_sympys(monkeypatch):
+    """The entries of random tables (prismatic joints, either convention) as as_expr makes
+    them."""
+    import numpy as np
+    from derivations.checks.chain_suite import random_table
+    from derivations.symbolic import chain
+    made = []
+    real = chain._Algebra.expr
+
+    def expr(algebra, p):
+        e = real(algebra, p)
+        made.append((e, sp.expand(p.as_expr(*algebra._atoms))))
+        return e
+    monkeypatch.setattr(chain._Algebra, "expr", expr)
+    rng = np.random.default_rng(5)
+    for convention in ("standard", "modified"):
+        chain.derive(random_table(rng, 3, convention))
+    assert len(made) > 50
+    assert all(_same(e, reference) for e, reference in made)
 
 
 def test_the_steps_and_the_printing_have_progress_lines():

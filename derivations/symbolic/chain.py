@@ -26,6 +26,7 @@ from functools import reduce
 import sympy as sp
 
 from ..spec.chain import Chain, Joint
+from . import canonical
 from .model import Model, joint_symbols
 
 
@@ -72,7 +73,8 @@ class _Algebra:
         self.s = [gens[self._dummy(sp.sin(q[i]))] if self.revolute[i] else None
                   for i in range(n)]
         self.slide = [None if self.revolute[i] else gens[q[i]] for i in range(n)]
-        self._atoms = [self._back.get(x, x) for x in self.ring.symbols]
+        self._atoms = [self._back.get(x, x) for x in self.ring.symbols]  # cos q_i for c_i
+        self._terms = canonical.Terms(self._atoms)
         self._relations = {self.ring.symbols.index(x): self.ring.from_expr(r) if r != 0 else
                            self.ring.zero for x, r in self._squares.items()}
 
@@ -134,10 +136,10 @@ class _Algebra:
         return self.reduced(p.diff(self.s[i]) * self.c[i] - p.diff(self.c[i]) * self.s[i])
 
     def expr(self, p) -> sp.Expr:
-        e = p.as_expr(*self._atoms)  # made with cos q_i, sin q_i, √2 at once: no xreplace
         if any(m[k] for m in p.itermonoms() for k in self._numbers):
-            return sp.expand(e)  # √3·√3 = 3, and the terms it makes alike collected
-        return e
+            # √3·√3 = 3, and the terms it makes alike collected
+            return sp.expand(p.as_expr(*self._atoms))
+        return self._terms.expr(p)  # as p.as_expr(*atoms) makes it, faster
 
 
 def _constants(chain: Chain) -> list[sp.Expr]:
