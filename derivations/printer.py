@@ -104,9 +104,9 @@ class Printer(LatexPrinter):
                     args = list(expr.args)
 
                 # If there are quantities or prefixes, append them at the back.
-                units, nonunits = sift(args, lambda x: (hasattr(x, "_scale_factor") or hasattr(x, "is_physical_constant")) or
-                              (isinstance(x, Pow) and
-                               hasattr(x.base, "is_physical_constant")), binary=True)
+                units, nonunits = sift(args, lambda x: (
+                    hasattr(x, "_scale_factor") or hasattr(x, "is_physical_constant")) or (
+                    isinstance(x, Pow) and hasattr(x.base, "is_physical_constant")), binary=True)
                 prefixes, units = sift(units, lambda x: hasattr(x, "_scale_factor"), binary=True)
                 return convert_args(nonunits + prefixes + units)
 

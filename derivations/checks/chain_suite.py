@@ -82,8 +82,8 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
     at = {s: sp.sympify(v) for s, v in values.items()}
     evaluate = Polynomials(model, at, numeric.revolute)
 
-    def ev(Q, QD):  # the model at each row of Q, QD
-        return evaluate(Q, QD)
+    def ev(Q, QD, *names):  # the model at each row of Q, QD (its quantities `names`)
+        return evaluate(Q, QD, names)
     q0, qd0, pdd0 = (np.array([number(x, values) for x in v]) for v in (q, qd, pdd))
     Q = np.vstack([q0, rng.uniform(-np.pi, np.pi, (sampled_states, n))])
     for j in range(n):  # a prismatic joint's samples stay near its own extension
@@ -104,9 +104,9 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
     collector = Collector()
     model_checks = {
         "tool_position": lambda: compare(E["p"], each(ne.tool_position, Q), s.L),
-        "jacobian_fd": lambda: compare(E["J"], gradient(lambda x: ev(x, QD)["p"], Q), s.L),
+        "jacobian_fd": lambda: compare(E["J"], gradient(lambda x: ev(x, QD, "p")["p"], Q), s.L),
         "drift_fd": lambda: compare(E["Jdot_qd"], along(
-            lambda t: _mv(ev(Q + t[:, None] * QD, QD)["J"], QD), t_q), s.acceleration),
+            lambda t: _mv(ev(Q + t[:, None] * QD, QD, "J")["J"], QD), t_q), s.acceleration),
         "newton_euler_tau": lambda: compare(
             _mv(E["M"], QDD) + _mv(E["C"], QD) + E["g"], each(ne.inverse_dynamics, Q, QD, QDD),
             s.torque),
@@ -183,7 +183,7 @@ class Polynomials:
             for f in factors:
                 base, exp = f.as_base_exp()
                 k = self._index.get(base)
-                if k is not None and exp.is_Integer and exp > 0:
+                if k is not None and exp.is_Integer and exp.p > 0:
                     monom[k] += int(exp)
                     continue
                 number = self._number(f)
@@ -209,14 +209,15 @@ class Polynomials:
         return (np.array(monoms, dtype=float).reshape(-1, len(self.symbols)),
                 np.array([float(c) for c in coeffs], dtype=float))
 
-    def __call__(self, Q, QD) -> dict[str, np.ndarray]:
+    def __call__(self, Q, QD, names=NAMES) -> dict[str, np.ndarray]:
+        """The quantities `names` (all by default) at each row of Q, QD."""
         Q, QD = np.atleast_2d(Q), np.atleast_2d(QD)
         X = np.empty((len(Q), len(self.symbols)))
         X[:, 0::3] = np.where(self.revolute, np.cos(Q), Q)
         X[:, 1::3] = np.where(self.revolute, np.sin(Q), 0.0)
         X[:, 2::3] = QD
         out = {}
-        for name in self.NAMES:
+        for name in names or self.NAMES:
             values = np.stack([(X[:, None, :] ** monoms[None]).prod(-1) @ coeffs
                                if len(coeffs) else np.zeros(len(X))
                                for monoms, coeffs in self.entries[name]], -1)
@@ -235,7 +236,7 @@ def _scales(numeric: ne.NumericChain, Q, QD, QDD) -> Scales:
 
 
 def _skew(ev, Q, QD, E, t_q, s: Scales):
-    M_dot = along(lambda t: ev(Q + t[:, None] * QD, QD)["M"], t_q)
+    M_dot = along(lambda t: ev(Q + t[:, None] * QD, QD, "M")["M"], t_q)
     S = M_dot - 2 * E["C"]
     return compare(S + np.swapaxes(S, 1, 2), np.zeros_like(M_dot),
                    s.inertia * np.maximum(1.0, s.speed))
