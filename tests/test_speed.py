@@ -1,6 +1,7 @@
 """What makes deriving and printing fast leaves every expression and every printed byte as
-sympy's own functions make them: the remembered factoring (`symbolic.terms`), the printers
-shared by every quantity (`notation`), and the progress lines of the slow stages."""
+sympy's own functions make them: the remembered factoring (`symbolic.terms`), the factoring
+that knows a polynomial of degree one irreducible (`symbolic.factoring`), the printers shared
+by every quantity (`notation`), and the progress lines of the slow stages."""
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 from sympy.core.cache import clear_cache
@@ -9,7 +10,7 @@ from sympy.printing.latex import LatexPrinter
 from derivations import notation
 from derivations.compute import Options, compute
 from derivations.spec.assignment import load
-from derivations.symbolic import terms
+from derivations.symbolic import canonical, factoring, terms
 from derivations.symbolic.derivation import derivation
 from tests.conftest import HOMEWORK, ROOT
 
@@ -94,6 +95,37 @@ def test_a_product_with_radicals_is_tidied_to_its_value(a, b):
     assert sp.simplify(tidy_product(a, b) - a * b) == 0
 
 
+big = st.integers(-10**40, 10**40).filter(bool)
+linear = st.builds(lambda a, b, c, d, k, v, w: (a * v * w + b * v + c * w + d) * k,
+                   big, big, big, big, st.integers(-6, 6).filter(bool),
+                   st.sampled_from([x, y, sp.Dummy("r")]), st.sampled_from([y, z]))
+reducible = st.builds(lambda a, b, c, d: sp.expand((a * x + b) * (c * y + d)), big, big, big, big)
+
+
+@settings(max_examples=60)
+@given(st.one_of(linear, reducible, quotients([x, y, z])),
+       st.one_of(linear, quotients([x, y]), st.integers(1, 10**30)),
+       st.integers(-3, 3).filter(bool))
+def test_factoring_is_sympys(p, q, k):
+    """Bilinear polynomials of long coefficients (the solutions of a URDF's arm: factor() has
+    them irreducible by Gauss's lemma), their multiples and powers, and any other quotient
+    (sympy's own way): what sympy.factor makes of them."""
+    e = p**k / q
+    assert sp.srepr(factoring.factor(e)) == sp.srepr(sp.factor(e))
+
+
+def test_a_bilinear_polynomial_of_long_coefficients_is_factored_at_once():
+    """sympy's multivariate factoring searches for a prime past the Mignotte bound first:
+    seconds for coefficients of a hundred digits; degree one in a variable needs none."""
+    import time
+    a, b, c, d = (sp.Integer(10**150 + 7 * k + 3) for k in range(4))
+    e = (a * x * y + b * x + c * y + d) / (10**90 + 1)
+    began = time.process_time()
+    got = factoring.factor(e)
+    assert time.process_time() - began < 0.5
+    assert sp.srepr(got) == sp.srepr(sp.factor(e))
+
+
 def test_clear_cache_empties_the_memo():
     """A benchmark's repetitions clear sympy's cache: they start without the memo too."""
     terms.factor_terms(x * y + x * z)
@@ -116,6 +148,62 @@ def test_the_shared_printers_print_as_sympys_own(derived):
         assert notation.latex(e) == LatexPrinter(dict(
             notation.SETTINGS, symbol_names=notation.symbol_names(e))).doprint(e)
     assert notation.latex(d.model.C) == fresh.doprint(d.model.C)
+
+
+def test_a_spatial_model_prints_as_with_sympys_printer():
+    """The terms of a multiplied-out spatial model, of rational coefficients of either sign
+    (whose sign `printer.minus` and `printer.ordered_factors` read off), print as sympy's
+    LatexPrinter and srepr print them."""
+    from derivations.symbolic import chain
+    model = chain.derive(load(ROOT / "tests" / "fixtures" / "spatial_four.yaml",
+                              tables=True).robot)
+    for m in (model.M, model.C, model.Jdot_qd):
+        assert notation.latex(m) == LatexPrinter(dict(
+            notation.SETTINGS, symbol_names=notation.symbol_names(m))).doprint(m)
+        assert [notation.srepr(e) for e in m] == [sp.srepr(e) for e in m]
+
+
+RING, *GENERATORS = sp.ring("a b c d e", sp.QQ)
+ATOMS_OF_A_CHAIN = [sp.cos(x), sp.sin(x), sp.cos(y), y, sp.Symbol("qd1", real=True)]
+polynomial_terms = st.lists(st.tuples(st.lists(st.integers(0, 3), min_size=5, max_size=5),
+                                      st.fractions(-20, 20, max_denominator=9)), max_size=12)
+
+
+def _same(a: sp.Expr, b: sp.Expr) -> bool:
+    """Equal, argument for argument, down to the leaves."""
+    return type(a) is type(b) and a == b and (a.is_Atom or (
+        len(a.args) == len(b.args) and all(_same(u, v) for u, v in zip(a.args, b.args))))
+
+
+@settings(max_examples=80)
+@given(polynomial_terms)
+def test_a_polynomial_is_made_as_sympys_add_and_mul_make_it(monomials):
+    """Sums of rational multiples of powers of a chain's atoms (cos q_i, sin q_i, a slide's
+    q_i, q̇_i), a constant and ±1 coefficients among them: the very expression as_expr makes."""
+    p = RING.from_dict({tuple(m): sp.QQ(c.numerator, c.denominator) for m, c in monomials
+                        if c} or {(0,) * 5: sp.QQ(0)})
+    assert _same(canonical.Terms(ATOMS_OF_A_CHAIN).expr(p), p.as_expr(*ATOMS_OF_A_CHAIN))
+
+
+def test_the_random_tables_entries_are_as_sympys(monkeypatch):
+    """The entries of random tables (prismatic joints, either convention) as as_expr makes
+    them."""
+    import numpy as np
+    from derivations.checks.chain_suite import random_table
+    from derivations.symbolic import chain
+    made = []
+    real = chain._Algebra.expr
+
+    def expr(algebra, p):
+        e = real(algebra, p)
+        made.append((e, sp.expand(p.as_expr(*algebra._atoms))))
+        return e
+    monkeypatch.setattr(chain._Algebra, "expr", expr)
+    rng = np.random.default_rng(5)
+    for convention in ("standard", "modified"):
+        chain.derive(random_table(rng, 3, convention))
+    assert len(made) > 50
+    assert all(_same(e, reference) for e, reference in made)
 
 
 def test_the_steps_and_the_printing_have_progress_lines():
