@@ -87,6 +87,43 @@ def test_the_model_of_a_table_of_up_to_seven_joints_is_the_newton_euler_dynamics
                                   rng, 2)
 
 
+RANDOM_ARMS = 200
+
+
+def test_the_model_is_the_newton_euler_dynamics_on_two_hundred_random_arms():
+    """200 random tables: 2 to 7 joints (each count 33 or 34 times), each joint revolute or
+    prismatic at random, the standard and the modified convention in turn, angles at right
+    angles, full inertias up to five joints and principal ones past. Each at two random
+    states: M, C q̇, g, τ, p and J q̈ + J̇q̇ of the exact model (evaluated term by term, as
+    checks.chain_suite does) against the numeric recursion."""
+    from derivations.checks.chain_suite import Polynomials
+    rng = random.Random("two hundred arms")
+    seen = set()
+    for k in range(RANDOM_ARMS):
+        n, convention = 2 + k % 6, ("standard", "modified")[k // 6 % 2]
+        arm = _random_chain(rng, n, convention, RIGHT_ANGLES, full=n <= 5)
+        seen |= {(n, convention, j.type) for j in arm.joints}
+        m, numeric = chain.derive(arm), ne.NumericChain.of(arm)
+        Q, QD, QDD = (np.array([[rng.uniform(-2, 2) for _ in range(n)] for _ in range(2)])
+                      for _ in range(3))
+        E = Polynomials(m, {}, numeric.revolute)(Q, QD)
+        for s, (q, qd, qdd) in enumerate(zip(Q, QD, QDD)):
+            M, C, g = E["M"][s], E["C"][s], E["g"][s].ravel()
+            where = f"arm {k} ({n} joints, {convention}), state {s}"
+            assert np.allclose(M, ne.inertia_matrix(numeric, q), atol=1e-12), where
+            assert np.allclose(C @ qd, ne.velocity_torques(numeric, q, qd), atol=1e-12), where
+            assert np.allclose(g, ne.gravity_torques(numeric, q), atol=1e-12), where
+            assert np.allclose(M @ qdd + C @ qd + g, ne.inverse_dynamics(numeric, q, qd, qdd),
+                               atol=1e-12), where
+            assert np.allclose(E["p"][s].ravel(), ne.tool_position(numeric, q), atol=1e-12), where
+            assert np.allclose(E["J"][s] @ qdd + E["Jdot_qd"][s].ravel(),
+                               ne.tool_acceleration(numeric, q, qd, qdd), atol=1e-12), where
+    # every count of joints in both conventions, with both types of joint among them
+    assert {(n, c) for n, c, _ in seen} == {(n, c) for n in range(2, 8)
+                                           for c in ("standard", "modified")}
+    assert {t for _, _, t in seen} == {"revolute", "prismatic"}
+
+
 AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (0, -1, 0), (sp.Rational(3, 5), sp.Rational(4, 5), 0),
         (0, sp.Rational(-12, 13), sp.Rational(5, 13))]
 

@@ -155,8 +155,7 @@ def test_a_spatial_model_prints_as_with_sympys_printer():
     (whose sign `printer.minus` and `printer.ordered_factors` read off), print as sympy's
     LatexPrinter and srepr print them."""
     from derivations.symbolic import chain
-    model = chain.derive(load(ROOT / "tests" / "fixtures" / "spatial_four.yaml",
-                              tables=True).robot)
+    model = chain.derive(load(ROOT / "data" / "spatial_four.yaml").robot)
     for m in (model.M, model.C, model.Jdot_qd):
         assert notation.latex(m) == LatexPrinter(dict(
             notation.SETTINGS, symbol_names=notation.symbol_names(m))).doprint(m)
