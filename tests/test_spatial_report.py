@@ -206,3 +206,22 @@ state:
 task:
   pdd: [1, 0, -1/2]
 """
+
+
+def test_an_equation_too_long_to_parse_is_measured_by_its_length():
+    """LaTeX past layout.PARSED characters (a seven-joint arm's C is 8 MB) is not parsed: its
+    left side is read by a scan of braces and environments, which agrees with the parser's
+    on every equation the published reports display, and its lines are its length over
+    CHARS_PER_LINE."""
+    import re
+    from derivations.report import layout
+    shown = 0
+    for md in sorted((ROOT / "report").glob("*/*.md")):
+        for tex in re.findall(r"\[\$\$\n(.*?)\n\$\$\]", md.read_text(encoding="utf-8"), re.S):
+            assert layout._left_of_last_relation(tex) == layout.left_side(tex), tex[:80]
+            shown += 1
+    assert shown > 300
+    huge = "C = " + " + ".join([r"\sin{\left(q_{1} \right)}"] * 20_000)
+    assert len(huge) > layout.PARSED
+    assert layout.left_side(huge) == "C" and layout.too_long(huge)
+    assert layout.lines(huge) == -(-len(huge) // layout.CHARS_PER_LINE)

@@ -23,6 +23,7 @@ What `display` may do to an equation, each undone by `plain`:
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field
@@ -179,6 +180,36 @@ def parse(tex: str) -> list[Node]:
     return _Parser(tex).sequence(set())
 
 
+# LaTeX longer than this is measured by its length, not parsed: CHARS_PER_LINE characters a
+# line, as sympy prints sums of products of sines and cosines (215 to 250 for the entries of a
+# seven-joint arm's M, J̇q̇ and g, parsed and broken into lines of LINE em).
+PARSED = 200_000
+CHARS_PER_LINE = 225
+
+
+def _left_of_last_relation(tex: str) -> str:
+    """left_side without parsing: the text before the last `=` outside braces and
+    environments."""
+    depth, last = 0, None
+    for match in re.finditer(r"\\begin\{[^}]*\}|\\end\{[^}]*\}|\\[{}]|[{}=]", tex):
+        token = match.group()
+        if token == "{" or token.startswith("\\begin"):
+            depth += 1
+        elif token == "}" or token.startswith("\\end"):
+            depth -= 1
+        elif token == "=" and depth == 0:
+            last = match.start()
+    return tex[:last].strip() if last is not None else ""
+
+
+@functools.lru_cache(maxsize=8)
+def _read(tex: str) -> tuple[Node, ...]:
+    """parse(tex), remembered for the measures that only read the nodes: a template asks
+    too_long, left_side and lines of one equation in turn, and a seven-joint arm's C is
+    megabytes of LaTeX."""
+    return tuple(parse(tex))
+
+
 # ----------------------------------------------------------------------------- widths
 
 _NARROW = dict(zip("ijlft", (0.35, 0.42, 0.3, 0.5, 0.36)))
@@ -281,7 +312,9 @@ def lines(tex: str, line: float = LINE) -> int:
 def _entry_lines(tex: str, line: float = LINE) -> list[int]:
     """The lines each entry of `tex` takes (a vector's or matrix's cell, a row of an aligned
     list; the whole of anything else)."""
-    nodes = parse(tex)
+    if len(tex) > PARSED:  # a seven-joint arm's C: 8 MB, a minute to parse
+        return [max(1, math.ceil(len(tex) / CHARS_PER_LINE * LINE / line))]
+    nodes = _read(tex)
     cells = [cell for node in nodes if node.kind == "env" and node.name in MATRICES
              for row in node.rows for cell in row]
     cells += [[x for cell in row for x in cell] for node in nodes
@@ -297,7 +330,9 @@ def left_side(tex: str) -> str:
     >>> left_side(r"\\ddot{q} = W^{-1} J^{\\top} \\lambda = \\begin{pmatrix} 1 \\end{pmatrix}")
     '\\\\ddot{q} = W^{-1} J^{\\\\top} \\\\lambda'
     """
-    nodes = parse(tex)
+    if len(tex) > PARSED:
+        return _left_of_last_relation(tex)
+    nodes = _read(tex)
     k = _last_relation(nodes)
     return tex[:nodes[k].start].strip() if k is not None else ""
 

@@ -16,7 +16,7 @@ from ..errors import InputError
 # How a solution was computed: symbolic.solutions.METHODS (not imported: no sympy here).
 METHODS = ("closed form", "exact at the parameter values", "decimals", "too large")
 MAX_DOF = 12          # joints (the assignment allows fewer)
-MAX_TEXT = 200_000    # characters of one LaTeX or text field
+MAX_TEXT = 2_000_000  # characters of one LaTeX or text field (a seven-joint arm's C_ij: 0.8 M)
 MAX_ITEMS = 10_000    # items of a list (checks, claims, samples)
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$(?!\n)"  # no newline after it
 
