@@ -475,6 +475,36 @@ def bench_sizes(settings: Settings) -> list[Row]:
     return rows
 
 
+SPATIAL = {"elbow": 30, "scara": 30, "seven": 60}  # data/<name>.yaml: `results` within seconds
+
+
+@benchmark("Spatial arms",
+           "`python -m derivations results data/<name>.yaml` with the default checks (40 random "
+           "tables, derived on empty caches: the first run on a machine) for the shipped spatial "
+           "arms: the RRR elbow and the RRP SCARA in closed form in their parameters, the "
+           "seven-joint URDF arm with numbers.")
+def bench_spatial(settings: Settings) -> list[Row]:
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, bound in SPATIAL.items():
+            env = dict(os.environ, DERIVATIONS_CACHE=str(Path(tmp) / f"{name}-cache"))
+            out = Path(tmp) / name
+            start, spent = time.perf_counter(), _cpu()
+            stdout = subprocess.run([settings.python, "-m", "derivations", "results",
+                                     str(ROOT / "data" / f"{name}.yaml"), "--out", str(out)],
+                                    cwd=ROOT, check=True, capture_output=True, text=True,
+                                    env=env).stdout
+            seconds, cpu = time.perf_counter() - start, _cpu() - spent
+            methods = sorted({s["method"] for s in json.loads(
+                (out / "results.json").read_text())["solutions"].values()})
+            a = load(ROOT / "data" / f"{name}.yaml")
+            rows.append(Row("`results` (defaults, empty caches)",
+                            f"{name}: {a.robot.dof} joints, {a.robot.convention}", seconds,
+                            note=f"{cpu:.3g} s of CPU; {', '.join(methods)}; " + _stages(stdout),
+                            **limit(seconds, bound)))
+    return rows
+
+
 RESULTS_SPEEDUP = 10  # the six-link `results` process against LagrangesMethod's equations
 DERIVE_SPEEDUP = 30   # its model alone (`derive`), in one process, against the same
 TEXTBOOK_RATIO = 3    # the all-symbolic arm's `results` process against its derivation

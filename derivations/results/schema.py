@@ -16,22 +16,24 @@ from ..errors import InputError
 # How a solution was computed: symbolic.solutions.METHODS (not imported: no sympy here).
 METHODS = ("closed form", "exact at the parameter values", "decimals", "too large")
 MAX_DOF = 12          # joints (the assignment allows fewer)
-MAX_TEXT = 2_000_000  # characters of one LaTeX or text field (a seven-joint arm's C_ij: 0.8 M)
+MAX_TEXT = 200_000    # characters of one text field
+MAX_FORMULA = 2_000_000  # of an exact quantity's LaTeX or srepr (a seven-joint arm's C_ij: 0.8 M)
 MAX_ITEMS = 10_000    # items of a list (checks, claims, samples)
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$(?!\n)"  # no newline after it
 
 TEXT = {"type": "string", "maxLength": MAX_TEXT}
+FORMULA = {"type": "string", "maxLength": MAX_FORMULA}
 NUMBER = {"type": "number"}
 MAYBE_NUMBER = {"type": ["number", "null"]}
 ENTRY = {"type": "object", "required": ["latex", "srepr", "value"],
-         "properties": {"latex": TEXT, "srepr": TEXT, "value": MAYBE_NUMBER,
+         "properties": {"latex": FORMULA, "srepr": FORMULA, "value": MAYBE_NUMBER,
                         "exact_displayed": {"type": "boolean"}}}
 VECTOR = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": MAX_DOF}
 TWO = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 2}
 TASK = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 3}  # the plane, or space
 THREE = {"type": "array", "items": ENTRY, "minItems": 3, "maxItems": 3}
 MATRIX = {"type": "object", "required": ["latex", "shape", "entries"],
-          "properties": {"latex": TEXT,
+          "properties": {"latex": FORMULA,
                          "shape": {"type": "array", "minItems": 2, "maxItems": 2,
                                    "items": {"type": "integer", "minimum": 1,
                                              "maximum": MAX_DOF}},
