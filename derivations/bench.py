@@ -484,6 +484,8 @@ SPATIAL = {"elbow": 30, "scara": 30, "seven": 60}  # data/<name>.yaml: `results`
            "arms: the RRR elbow and the RRP SCARA in closed form in their parameters, the "
            "seven-joint URDF arm with numbers.")
 def bench_spatial(settings: Settings) -> list[Row]:
+    if not settings.builds:
+        return [Row("`results` of the spatial arms", "skipped (builds=False)", 0.0)]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, bound in SPATIAL.items():
