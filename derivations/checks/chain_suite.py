@@ -152,7 +152,7 @@ class Polynomials:
 
     NAMES = ("M", "C", "g", "p", "J", "Jdot_qd")
 
-    def __init__(self, model: Model, values: dict, revolute):
+    def __init__(self, model: Model, values: dict, revolute, names=NAMES):
         q, qd = model.q, model.qd
         self.revolute = np.asarray(revolute, bool)
         self.symbols = [sp.Dummy(f"v{k}") for k in range(3 * len(q))]
@@ -164,7 +164,7 @@ class Polynomials:
         self._index = {x: self.symbols.index(d) for x, d in to.items()}
         self._values, self._numbers = values, {}
         self.shapes, self.entries = {}, {}
-        for name in self.NAMES:
+        for name in names:  # those read (C alone, for the generated code's check)
             m = getattr(model, name)
             self.shapes[name] = m.shape
             self.entries[name] = [self._read(e) or self._terms(e.xreplace(values).xreplace(to))
@@ -209,7 +209,7 @@ class Polynomials:
         return (np.array(monoms, dtype=float).reshape(-1, len(self.symbols)),
                 np.array([float(c) for c in coeffs], dtype=float))
 
-    def __call__(self, Q, QD, names=NAMES) -> dict[str, np.ndarray]:
+    def __call__(self, Q, QD, names=None) -> dict[str, np.ndarray]:
         """The quantities `names` (all by default) at each row of Q, QD."""
         Q, QD = np.atleast_2d(Q), np.atleast_2d(QD)
         X = np.empty((len(Q), len(self.symbols)))
@@ -217,7 +217,7 @@ class Polynomials:
         X[:, 1::3] = np.where(self.revolute, np.sin(Q), 0.0)
         X[:, 2::3] = QD
         out = {}
-        for name in names or self.NAMES:
+        for name in names or self.entries:
             values = np.stack([(X[:, None, :] ** monoms[None]).prod(-1) @ coeffs
                                if len(coeffs) else np.zeros(len(X))
                                for monoms, coeffs in self.entries[name]], -1)

@@ -211,8 +211,10 @@ def reference(a: Assignment, states: States, model: Model | None = None
     """Independent numbers at `states`: Newton–Euler M, g, C q̇ and τ, geometric p, J and J̇q̇
     (the acceleration of the tip, or of a spatial arm's tool point, at q̈ = 0), and each cost's
     q̈ and λ from its definition (numeric KKT).
-    C itself, which Newton–Euler does not give, comes from sympy's own lambdify of the model
-    (without common subexpressions) when `model` is given."""
+    C itself, which Newton–Euler does not give, comes from the model's own entries (without
+    common subexpressions) when `model` is given: lambdified, or a spatial arm's read term by
+    term (checks.chain_suite.Polynomials; a seven-joint arm's C is past what Python's compiler
+    can nest)."""
     from ..checks.optimality import CostDefinition
     out, inverse_dynamics = _independent(a, states)
     h = out["Cqd"] + out["g"]
@@ -223,7 +225,8 @@ def reference(a: Assignment, states: States, model: Model | None = None
         out |= {f"{c.id}.qdd": qdd, f"{c.id}.lambda": lam,
                 f"{c.id}.tau": inverse_dynamics(qdd)}
     if model is not None:
-        out["C"] = _lambdified_C(a, model, states)
+        out["C"] = (_polynomial_C if isinstance(a.robot, Chain) else _lambdified_C)(
+            a, model, states)
     return out
 
 
@@ -270,6 +273,25 @@ def _lambdified_C(a: Assignment, model: Model, states: States) -> np.ndarray:
     return np.stack([np.array(f(*states.q[k], *states.qd[k],
                                 *(states.params[k][name] for name in a.parameters)),
                               dtype=float) for k in range(states.cases)])
+
+
+def _polynomial_C(a: Assignment, model: Model, states: States) -> np.ndarray:
+    """A spatial arm's C at `states`, its entries' terms at the parameter values each case
+    gives those it reads (exactly: the binary fractions of the floats), one reading per set of
+    values."""
+    from ..checks.chain_suite import Polynomials
+    free = model.C.free_symbols
+    reads = [name for name, p in a.parameters.items() if p.symbol in free]
+    cases: dict[tuple, list[int]] = {}
+    for k, params in enumerate(states.params):
+        cases.setdefault(tuple(params[name] for name in reads), []).append(k)
+    revolute = [j.revolute for j in a.robot.joints]
+    out = np.empty((states.cases, *model.C.shape))
+    for values, ks in cases.items():
+        exact = {a.parameters[name].symbol: sp.Rational(v) for name, v in zip(reads, values)}
+        C = Polynomials(model, exact, revolute, names=("C",))
+        out[ks] = C(states.q[ks], states.qd[ks], ["C"])["C"]
+    return out
 
 
 def tolerances(want: dict[str, np.ndarray], a: Assignment, states: States
