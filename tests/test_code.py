@@ -13,11 +13,13 @@ import re
 import subprocess
 import sys
 import textwrap
+from collections import Counter
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from derivations import batch
 from derivations.code import CodeCheckFailed, check, common, files, generate, matlab, python, write
@@ -518,6 +520,26 @@ def test_checks_catch_a_broken_generator(mutation, homework, monkeypatch, tmp_pa
     problems = check.check_python(tmp_path / "homework.py", homework.assignment, homework.model,
                                   homework.results, cases=10)
     assert problems, mutation
+
+
+def test_put_back_once_keeps_the_expressions():
+    """The one-pass put-back: what the temporaries stand for, substituted back, is what went
+    in; a temporary used once, or saving no more than two operations, is gone."""
+    x, y, z = sp.symbols("x y z")
+    exprs = [sp.cos(x + y)**2 + sp.sin(x + y)*z, (x*y + z)**3 + sp.sin(x + y)*(x*y + z),
+             3*(x*y + z) + sp.cos(x + y)*y, (x*y + z)**2 * sp.cos(x + y)]
+    temporaries, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
+    kept, back = common._put_back_once(temporaries, reduced, set().union(
+        *(e.free_symbols for e in exprs)))
+    assert 0 < len(kept) < len(temporaries)
+    value = {}
+    for s, e in kept:
+        value[s] = e.xreplace(value)
+    assert [sp.expand(e.xreplace(value) - f) for e, f in zip(back, exprs)] == [0] * len(exprs)
+    uses = Counter()
+    for e in (*(e for _, e in kept), *back):
+        uses.update(common._occurrences(e, {s for s, _ in kept}))
+    assert all(uses[s] >= 2 for s, _ in kept)
 
 
 @pytest.mark.parametrize("old, new", [

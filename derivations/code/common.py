@@ -57,6 +57,10 @@ PYTHON_RESERVED = set(keyword.kwlist) | {"float", "len", "dict", "list", "tuple"
 # Patterns of the code's own local names: joint angles and rates, sines and cosines of partial
 # sums, temporaries, matrix entries.
 OWN_PATTERN = re.compile(r"^(q\d+|qd\d+|[cs]\d+(_\d+)*|x\d+|(M|C|g|J|Jdot_qd|p)\d+(_\d+)*)$")
+# Past this many temporaries of sympy.cse (a seven-joint arm's M has 1,247, the arms of the course
+# at most a hundred) those not worth a name are put back in one pass (`_put_back_once`), not one
+# by one (which takes minutes there).
+PUT_BACK_TEMPORARIES = 500
 
 
 @dataclass(frozen=True)
@@ -304,6 +308,8 @@ def _cse(exprs: list[sp.Expr]) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp
     taken = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     symbols = sp.numbered_symbols("x", exclude=taken)
     temporaries, reduced = sp.cse(exprs, symbols=symbols, order="canonical")
+    if len(temporaries) > PUT_BACK_TEMPORARIES:
+        return _put_back_once(temporaries, reduced, taken)
     order = [s for s, _ in temporaries]
     index = {s: k for k, s in enumerate(order)}
     # every expression by its key: a temporary, or the position of an entry
@@ -358,6 +364,29 @@ def _cse(exprs: list[sp.Expr]) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp
     rename = {s: next(fresh) for s in kept}
     return ([(rename[s], value[s].xreplace(rename)) for s in kept],
             [value[i].xreplace(rename) for i in range(len(reduced))])
+
+
+def _put_back_once(temporaries, reduced, taken):
+    """The put-back of `_cse` in one pass, for thousands of temporaries: those used once, or
+    saving no more than two operations in all, counted on cse's own result, go back where they
+    are used (which does not change how often the others are used: a temporary used once
+    moves its uses into its one user)."""
+    index = {s: k for k, s in enumerate(s for s, _ in temporaries)}
+    uses: Counter = Counter()
+    for e in (*(e for _, e in temporaries), *reduced):
+        uses.update(_occurrences(e, index))
+    back: dict = {}
+    kept = []
+    for s, e in temporaries:
+        e = e.xreplace(back) if back else e
+        if uses[s] <= 1 or sp.count_ops(e) * (uses[s] - 1) <= 2:
+            back[s] = e
+        else:
+            kept.append((s, e))
+    fresh = sp.numbered_symbols("x", exclude=taken)
+    rename = {s: next(fresh) for s, _ in kept}
+    return ([(rename[s], e.xreplace(rename)) for s, e in kept],
+            [e.xreplace(back).xreplace(rename) for e in reduced])
 
 
 def _occurrences(e: sp.Expr, temporaries) -> Counter:
