@@ -114,11 +114,28 @@ def make_case(path: Path, folder: Path, *, solve: bool) -> Case:
     return Case(a, model, results, folder, module)
 
 
-@pytest.fixture(scope="module", params=DATA_CASES + ("four_link", "untuned", *SPATIAL_CASES))
+def make_large_case(path: Path, folder: Path, *, solve: bool) -> Case:
+    """make_case with the routes of a large model (CHRISTOFFEL_TERMS, PUT_BACK_TEMPORARIES)
+    taken at any size: C from the Christoffel symbols, cse's temporaries put back in one pass."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(common, "CHRISTOFFEL_TERMS", 0)
+        patch.setattr(common, "PUT_BACK_TEMPORARIES", 0)
+        return make_case(path, folder, solve=solve)
+
+
+LARGE_ROUTES = ("spatial_four, as a large model", "homework, as a large model")
+
+
+@pytest.fixture(scope="module", params=DATA_CASES + ("four_link", "untuned", *SPATIAL_CASES,
+                                                     *LARGE_ROUTES))
 def case(request, tmp_path_factory):
     """An assignment and its generated code; exactly solved (with results.json) for DATA_CASES
     and spatial_four, the others from the model alone (their exact solutions take seconds to
-    minutes, or have no values to take)."""
+    minutes, or have no values to take); and two through the routes of a large model."""
+    if request.param in LARGE_ROUTES:
+        stem = request.param.split(",")[0]
+        path = SPATIAL_FILES[stem] if stem in SPATIAL_FILES else DATA / f"{stem}.yaml"
+        return make_large_case(path, tmp_path_factory.mktemp("large"), solve=True)
     if request.param == "untuned":
         path = tmp_path_factory.mktemp("untuned") / "four-params.yaml"
         path.write_text(UNTUNED)
@@ -520,6 +537,40 @@ def test_checks_catch_a_broken_generator(mutation, homework, monkeypatch, tmp_pa
     problems = check.check_python(tmp_path / "homework.py", homework.assignment, homework.model,
                                   homework.results, cases=10)
     assert problems, mutation
+
+
+def test_a_large_model_s_C_is_its_christoffel_sum(tmp_path):
+    """Past CHRISTOFFEL_TERMS, C reads the steps ∂M_kj/∂q_i (dM<kj>_<i>), and equals the
+    model's own C entry by entry (the check reads the model's C term by term)."""
+    c = make_large_case(SPATIAL_FILES["spatial_four"], tmp_path, solve=False)
+    text = (tmp_path / c.names.python_file).read_text()
+    body = text[text.index("def C("):text.index("def g(")]
+    assert re.search(r"^    dM\d\d_\d = ", body, re.M)
+    assert re.search(r"^    C11 = .*dM11_\d\*qd\d/2", body, re.M)
+    states = check.random_states(c.assignment, 20)
+    want = check.reference(c.assignment, states, c.model)
+    got = check.evaluate_python(c.module, states, c.cost_ids)
+    assert check.compare(got, {k: want[k] for k in ("C", "Cqd")}) == []
+
+
+def _one_sign(dM, i, j, k):
+    return (dM(k, j, i) - dM(k, i, j) - dM(i, j, k)) / 2
+
+
+def _right_Cqd(dM, i, j, k):  # Γ_ijk plus a part antisymmetric in i, j: C q̇ stays right
+    return _CHRISTOFFEL(dM, i, j, k) + (dM(k, j, i) - dM(k, i, j)) / 2
+
+
+_CHRISTOFFEL = common.christoffel_symbol
+
+
+@pytest.mark.parametrize("symbol", [_one_sign, _right_Cqd], ids=lambda f: f.__name__)
+def test_checks_catch_a_wrong_christoffel_symbol(symbol, monkeypatch, tmp_path):
+    monkeypatch.setattr(common, "christoffel_symbol", symbol)
+    c = make_large_case(SPATIAL_FILES["spatial_four"], tmp_path, solve=False)
+    problems = check.check_python(tmp_path / c.names.python_file, c.assignment, c.model,
+                                  cases=10)
+    assert any(p.startswith("at random state C: ") for p in problems), problems
 
 
 def test_put_back_once_keeps_the_expressions():

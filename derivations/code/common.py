@@ -3,8 +3,10 @@
 `plan(assignment, model)` turns each matrix of the symbolic model into a `Routine`: named
 intermediates in evaluation order (the sines and cosines of partial sums of joint angles first,
 c23 = cos(q2 + q3) as a roboticist writes them, then the common subexpressions sympy.cse finds)
-and named entries (M11, M12, ...). The costs become `CostPlan`s: the weight and whether it acts
-on q̈ or on τ; the solvers solve the report's KKT system numerically from M, C, g, J and J̇q̇.
+and named entries (M11, M12, ...); a large model's C is written from the Christoffel symbols
+of M's derivatives instead (`christoffel`). The costs become `CostPlan`s: the weight and
+whether it acts on q̈ or on τ; the solvers solve the report's KKT system numerically from M, C,
+g, J and J̇q̇.
 """
 from __future__ import annotations
 
@@ -56,7 +58,11 @@ PYTHON_RESERVED = set(keyword.kwlist) | {"float", "len", "dict", "list", "tuple"
                                          "False", "sys"}
 # Patterns of the code's own local names: joint angles and rates, sines and cosines of partial
 # sums, temporaries, matrix entries.
-OWN_PATTERN = re.compile(r"^(q\d+|qd\d+|[cs]\d+(_\d+)*|x\d+|(M|C|g|J|Jdot_qd|p)\d+(_\d+)*)$")
+OWN_PATTERN = re.compile(r"^(q\d+|qd\d+|[cs]\d+(_\d+)*|x\d+|(M|C|g|J|Jdot_qd|p|dM)\d+(_\d+)*)$")
+# Past this many terms in all (a seven-joint arm's C has 47,000, the arms of the course at most a
+# few hundred) C is generated from the Christoffel symbols of M's derivatives (`christoffel`),
+# not entry by entry: sympy.cse alone takes minutes on such entries.
+CHRISTOFFEL_TERMS = 2000
 # Past this many temporaries of sympy.cse (a seven-joint arm's M has 1,247, the arms of the course
 # at most a hundred) those not worth a name are put back in one pass (`_put_back_once`), not one
 # by one (which takes minutes there).
@@ -166,7 +172,9 @@ def plan(assignment: Assignment, model: Model, *, code_version: str, source: str
         raise a.fail(exc.key, str(exc), accepted=exc.accepted) from None
     parameters = tuple(_parameters(a))
     local = {a.parameters[p.name].symbol: sp.Symbol(p.local) for p in parameters}
-    routines = tuple(routine(name, getattr(model, name), model, parameters, local)
+    routines = tuple(christoffel(model.M, model, parameters, local)
+                     if name == "C" and size(model.C) > CHRISTOFFEL_TERMS else
+                     routine(name, getattr(model, name), model, parameters, local)
                      for name in MODEL)
     letters = cost_letters([c.id for c in a.costs])
     costs = tuple(_cost(c, letters[c.id], named, parameters, local) for c in a.costs)
@@ -240,15 +248,7 @@ def _cost(c: Cost, letter: str, named: Names, parameters, local) -> CostPlan:
 def routine(name: str, matrix: sp.Matrix, model: Model, parameters: tuple[Parameter, ...],
             local: dict[sp.Symbol, sp.Symbol]) -> Routine:
     """`matrix` as steps and entries: trigonometric names, then sympy.cse, then entries."""
-    rows, cols = matrix.shape
-    # a parameter named like the function's result (gravity g in g) is read into g_ there
-    if any(p.local == name for p in parameters):
-        other = name + "_"
-        while any(p.local == other for p in parameters):
-            other += "_"
-        parameters = tuple(dataclasses.replace(p, local=other) if p.local == name else p
-                           for p in parameters)
-        local = {s: sp.Symbol(other) if t.name == name else t for s, t in local.items()}
+    parameters, local = _own_locals(name, parameters, local)
     rows, cols = matrix.shape
     # structurally (M is built symmetric); a symmetry missed only costs the mirrored names
     symmetric = rows == cols and all(matrix[i, j] == matrix[j, i]
@@ -272,15 +272,172 @@ def routine(name: str, matrix: sp.Matrix, model: Model, parameters: tuple[Parame
     entries = tuple(tuple(names_of.get((i, j)) or (names_of.get((j, i)) if symmetric else None)
                           for j in range(cols)) for i in range(rows))
     values = tuple((names_of[ij], e) for ij, e in zip(kept, reduced))
+    return _routine(name, model.dof, parameters, steps, entries, values, symmetric)
+
+
+def _own_locals(name: str, parameters: tuple[Parameter, ...], local: dict[sp.Symbol, sp.Symbol]):
+    """The parameters and their locals in the routine `name`: a parameter named like the
+    function's result (gravity g in g) is read into g_ there."""
+    if any(p.local == name for p in parameters):
+        other = name + "_"
+        while any(p.local == other for p in parameters):
+            other += "_"
+        parameters = tuple(dataclasses.replace(p, local=other) if p.local == name else p
+                           for p in parameters)
+        local = {s: sp.Symbol(other) if t.name == name else t for s, t in local.items()}
+    return parameters, local
+
+
+def _routine(name: str, n: int, parameters, steps, entries, values, symmetric) -> Routine:
+    """The Routine of these steps and entries, with the parameters and joints they read."""
     read = set().union(*(e.free_symbols for _, e in steps), *(e.free_symbols for _, e in values))
     read_names = {s.name for s in read}
     inputs = MODEL[name]
     joints = {x: tuple(f"{x}{i + 1}" if f"{x}{i + 1}" in read_names else None
-                       for i in range(model.dof)) for x in inputs}
+                       for i in range(n)) for x in inputs}
+    rows, cols = len(entries), len(entries[0])
     return Routine(name=name, inputs=inputs, shape=(rows, cols),
                    parameters=tuple(p for p in parameters if p.local in read_names),
                    joints=joints, steps=steps, entries=entries, values=values,
                    symmetric=symmetric)
+
+
+def size(matrix: sp.Matrix) -> int:
+    """The terms of a matrix's entries in all (of each entry's top-level sum)."""
+    return sum(len(sp.Add.make_args(e)) for e in matrix)
+
+
+# --- C from the Christoffel symbols of M --------------------------------------------------------
+
+def christoffel(M: sp.Matrix, model: Model, parameters: tuple[Parameter, ...],
+                local: dict[sp.Symbol, sp.Symbol]) -> Routine:
+    """The routine C of a large model from its inertia matrix M, exactly as the model defines C:
+
+        C_kj = Σ_i Γ_ijk q̇_i,  Γ_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k).
+
+    M's upper triangle goes through sympy.cse as in `routine`; its steps are differentiated
+    by the chain rule, step by step (each step's derivative ∂x/∂q_i a step of its own, where x
+    depends on q_i at all), which gives ∂M_kj/∂q_i as steps dM<kj>_<i> at a few times M's
+    cost; C's entries are then short sums of those times q̇_i."""
+    parameters, local = _own_locals("C", parameters, local)
+    n = model.dof
+    wide = n > 9
+    label = (lambda k, j: f"{k + 1}_{j + 1}") if wide else (lambda k, j: f"{k + 1}{j + 1}")
+    upper = [(k, j) for k in range(n) for j in range(k, n) if M[k, j] != 0]
+    exprs = [M[k, j].xreplace(local) for k, j in upper]
+    trig = _trigonometric(exprs, model.q, wide)
+    trig |= _trigonometric([_partner(f) for f in trig], model.q, wide)  # -s1 = ∂c1/∂q1
+    function = {f: s for f, (s, _) in trig.items()}
+    exprs = [e.xreplace(function) for e in exprs]
+    temporaries, reduced = _cse(exprs)
+    trig_steps = [(s, f) for f, (s, _) in sorted(trig.items(), key=lambda t: t[1][1])]
+    taken = ({s for s, _ in temporaries} | {s for s, _ in trig_steps}
+             | set().union(*(e.free_symbols for e in exprs)))
+    fresh = sp.numbered_symbols("x", exclude=taken)
+    index = {x: i for i, x in enumerate(model.q)}
+    depends: dict[sp.Symbol, frozenset] = {}  # a step -> the joints its value depends on
+    derivative: dict[tuple[sp.Symbol, int], sp.Expr] = {}  # (step, i) -> its ∂/∂q_i
+
+    def d(e: sp.Expr, i: int) -> sp.Expr:
+        """∂e/∂q_i by the chain rule through the steps e reads."""
+        return _derivative(e, model.q[i], lambda x: derivative.get((x, i), sp.S.Zero)
+                           ).xreplace(function)
+
+    def joints(e: sp.Expr) -> frozenset:
+        return frozenset().union(*(depends.get(x, ()) for x in e.free_symbols),
+                                 (index[x] for x in e.free_symbols if x in index))
+
+    program: list[tuple[sp.Symbol, sp.Expr]] = []
+    made = {x for x, _ in temporaries}  # the temporaries, M's and their derivatives
+    for x, e in (*trig_steps, *temporaries):
+        program.append((x, e))
+        depends[x] = joints(e)
+        for i in sorted(depends[x]):
+            dx = d(e, i)
+            if dx == 0:
+                continue
+            if _plain(dx):  # -s1, 2*x3: read as what it is
+                derivative[x, i] = dx
+            else:
+                derivative[x, i] = name = next(fresh)
+                made.add(name)
+                program.append((name, dx))
+    dM = {}  # (k, j, i) -> ∂M_kj/∂q_i, k <= j
+    for (k, j), e in zip(upper, reduced):
+        for i in sorted(joints(e)):
+            dx = d(e, i)
+            if dx != 0:
+                dM[k, j, i] = name = sp.Symbol(f"dM{label(k, j)}_{i + 1}")
+                program.append((name, dx))
+    at = lambda k, j, i: dM.get((min(k, j), max(k, j), i), sp.S.Zero)  # noqa: E731
+    qd = model.qd
+    C = {(k, j): sp.Add(*(christoffel_symbol(at, i, j, k) * qd[i] for i in range(n)))
+         for k in range(n) for j in range(n)}
+    names_of = {kj: f"C{label(*kj)}" for kj, e in C.items() if e != 0}
+    entries = tuple(tuple(names_of.get((k, j)) for j in range(n)) for k in range(n))
+    values = tuple((names_of[kj], C[kj]) for kj in sorted(names_of))
+    steps = _needed(program, [e for _, e in values])
+    # renumber the temporaries x0, x1, … in order
+    numbered = sp.numbered_symbols("x", exclude=taken - made)
+    rename = {x: next(numbered) for x, _ in steps if x in made}
+    steps = tuple((rename.get(x, x).name, e.xreplace(rename)) for x, e in steps)
+    values = tuple((name, e.xreplace(rename)) for name, e in values)
+    return _routine("C", n, parameters, steps, entries, values, False)
+
+
+def _derivative(e: sp.Expr, q: sp.Symbol, of) -> sp.Expr:
+    """∂e/∂q, `of(x)` the derivative of a symbol x other than q: the product rule through sums,
+    products and integer powers (the entries and steps of M are polynomials in the steps),
+    sympy's diff for anything else (a sine or cosine left to cse)."""
+    if e == q:
+        return sp.S.One
+    if e.is_Symbol:
+        return of(e)
+    if e.is_Number:
+        return sp.S.Zero
+    if e.is_Add:
+        return sp.Add(*(_derivative(a, q, of) for a in e.args))
+    if e.is_Mul:
+        factors = e.args
+        terms = []
+        for k, f in enumerate(factors):
+            df = _derivative(f, q, of)
+            if df != 0:
+                terms.append(sp.Mul(*factors[:k], df, *factors[k + 1:]))
+        return sp.Add(*terms)
+    if e.is_Pow and e.exp.is_Integer:
+        db = _derivative(e.base, q, of)
+        return e.exp * e.base ** (e.exp - 1) * db if db != 0 else sp.S.Zero
+    return e.diff(q) + sp.Add(*(e.diff(x) * of(x) for x in e.free_symbols if x != q))
+
+
+def christoffel_symbol(dM, i: int, j: int, k: int) -> sp.Expr:
+    """Γ_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k), dM(k, j, i) = ∂M_kj/∂q_i."""
+    return (dM(k, j, i) + dM(k, i, j) - dM(i, j, k)) / 2
+
+
+def _partner(f: sp.Expr) -> sp.Expr:
+    """sin of cos's argument, cos of sin's."""
+    return (sp.sin if isinstance(f, sp.cos) else sp.cos)(f.args[0])
+
+
+def _plain(e: sp.Expr) -> bool:
+    """A symbol, a number, or a number times a symbol."""
+    if e.is_Atom:
+        return True
+    c, rest = e.as_coeff_Mul()
+    return c.is_Number and rest.is_Atom
+
+
+def _needed(program, outputs) -> list[tuple[sp.Symbol, sp.Expr]]:
+    """The steps of `program` that `outputs` read, directly or through other steps, in order."""
+    wanted = set().union(*(e.free_symbols for e in outputs))
+    kept = []
+    for x, e in reversed(program):
+        if x in wanted:
+            kept.append((x, e))
+            wanted |= e.free_symbols
+    return kept[::-1]
 
 
 def _trigonometric(exprs, q, wide: bool) -> dict[sp.Expr, tuple[sp.Symbol, tuple]]:
