@@ -327,6 +327,8 @@ def _arm(robot: dict[str, Any]) -> dict[str, Any]:
                      "inertia_diagonal": _row([j["inertia"]["entries"][k][k] for k in range(3)]),
                      "inertia_products": _row([j["inertia"]["entries"][r][c]
                                                for r, c in ((0, 1), (0, 2), (1, 2))]),
+                     "products_zero": all(_zero(j["inertia"]["entries"][r][c])
+                                          for r, c in ((0, 1), (0, 2), (1, 2))),
                      "origins": [{"xyz": _row(o[:3]), "rpy": _row(o[3:])}
                                  for o in j.get("origins", [])],
                      "axis_row": _row(j["axis"]) if "axis" in j else None})

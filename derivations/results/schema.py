@@ -17,7 +17,7 @@ from ..errors import InputError
 METHODS = ("closed form", "exact at the parameter values", "decimals", "too large")
 MAX_DOF = 12          # joints (the assignment allows fewer)
 MAX_TEXT = 200_000    # characters of one text field
-MAX_FORMULA = 2_000_000  # of an exact quantity's LaTeX or srepr (a seven-joint arm's C_ij: 0.8 M)
+MAX_FORMULA = 16_000_000  # of an exact quantity's LaTeX or srepr (a seven-joint arm's C: 8 M)
 MAX_ITEMS = 10_000    # items of a list (checks, claims, samples)
 NAME = r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$(?!\n)"  # no newline after it
 
