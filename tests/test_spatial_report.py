@@ -158,7 +158,7 @@ def test_a_fraction_is_written_as_its_decimal_only_where_that_ends(p, q):
     x = Fraction(p, q)
     shown = _terminating({"srepr": sp.srepr(sp.Rational(p, q))})
     if shown is None:
-        assert x.denominator == 1 or any(Fraction(x * 10**k).denominator != 1
+        assert x.denominator == 1 or all(Fraction(x * 10**k).denominator != 1
                                          for k in range(1, 9))
     else:
         assert Fraction(shown) == x and x.denominator != 1
