@@ -46,6 +46,10 @@ _shields = 0  # how many shielded() blocks are open: an alarm inside one waits f
 
 
 def _alarm(signum, frame):
+    # Never inside this module's own bookkeeping (a limit's exit, attempt's handler): raised
+    # there, it would leave a finished limit's deadline behind; the repeat comes a moment later.
+    if frame is not None and frame.f_globals is globals():
+        return
     if _shields == 0 and _deadlines and clock() >= min(_deadlines) - 1e-3:
         raise OutOfTime
 
@@ -77,28 +81,38 @@ def _arm() -> None:
         signal.setitimer(_TIMER, 0)
 
 
-@contextmanager
-def limit(seconds: float | None):
-    """Raise OutOfTime in the body once `seconds` have passed (None: no limit of its own)."""
-    if seconds is None or threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    if seconds <= 0 or remaining() <= 0:
-        raise OutOfTime
-    outer = signal.getsignal(_SIGNAL) if not _deadlines else None
-    if not _deadlines:
-        signal.signal(_SIGNAL, _alarm)
-    _deadlines.append(clock() + seconds)
-    try:
+class limit:
+    """Raise OutOfTime in the body once `seconds` have passed (None: no limit of its own).
+
+    A class, not a generator: its __enter__ and __exit__ run in this module, where an alarm
+    waits (_alarm), so a deadline is always removed with the body it bounds."""
+
+    def __init__(self, seconds: float | None):
+        self.seconds = seconds
+        self.armed = False
+
+    def __enter__(self) -> None:
+        if self.seconds is None or threading.current_thread() is not threading.main_thread():
+            return
+        if self.seconds <= 0 or remaining() <= 0:
+            raise OutOfTime
+        self.outer = signal.getsignal(_SIGNAL) if not _deadlines else None
+        if not _deadlines:
+            signal.signal(_SIGNAL, _alarm)
+        _deadlines.append(clock() + self.seconds)
+        self.armed = True
         _arm()
-        yield
-    finally:
+
+    def __exit__(self, *exc) -> None:
+        if not self.armed:
+            return
+        self.armed = False
         _deadlines.pop()
         if _deadlines:
             _arm()
         else:
             signal.setitimer(_TIMER, 0)
-            signal.signal(_SIGNAL, outer)
+            signal.signal(_SIGNAL, self.outer)
 
 
 OUT = object()  # attempt()'s default: the attempt ran out of its time

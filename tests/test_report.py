@@ -160,6 +160,30 @@ def test_symbolic_parameters_give_expressions_and_placeholder_figures(write_yaml
     assert 'id="placeholder"' not in (out / "figures" / "qdd.svg").read_text()  # q̈ does not
 
 
+def test_a_report_with_no_cost_solved_says_so_and_names_what_lacks_a_value(write_yaml, tmp_path,
+                                                                          monkeypatch):
+    """Every closed form past the size bounds (made tiny here) and the mass without a value to
+    fall back on: each cost's section names m as what to give a value to, and the summary has
+    no tables or bar charts of nothing."""
+    from derivations.symbolic import solutions
+    monkeypatch.setattr(solutions, "DENOMINATOR_TERMS", 0)
+    monkeypatch.setattr(solutions, "TERM_BUDGET", 0)
+    text = (ROOT / "data" / "homework.yaml").read_text()
+    text = text.replace("m: {value: 1.0, unit: kg, description: link mass}", "m: {unit: kg}")
+    text = text[:text.index("# A whole motion")]  # a motion needs numbers
+    out = tmp_path / "unsolved"
+    _build(write_yaml(text), out)
+    md = (out / "homework.md").read_text()
+    summary = md[md.index("# The costs compared"):]
+    assert "No cost could be solved" in summary and "tbl:qdd" not in summary
+    assert "fig:qdd" not in md and not (out / "figures" / "qdd.svg").exists()
+    sections = md.split("## Cost $H_")[1:]
+    assert sections
+    for section in sections:
+        said = " ".join(section[:section.index("to see it as numbers")].split())
+        assert "and $m$ has no value to compute it at; give it a value" in said, said
+
+
 def test_a_near_singular_pose_is_warned_about(write_yaml, capsys):
     text = TWO_LINK.read_text().replace("q: [pi/6, pi/3]", "q: [pi/6, 1/2000]")
     compute(load(write_yaml(text)), Options(random_cases=0), log=lambda line: None)

@@ -5,6 +5,7 @@ bounds on links and sizes, and a motion that starts from the assignment's own st
 """
 import math
 import re
+import signal
 import sys
 
 import numpy as np
@@ -147,6 +148,28 @@ def test_the_strategy_falls_back_in_order(write_yaml):
     assert [m for m, _ in solutions.strategy(cost, d.state, b, every)] == [AT_VALUES, DECIMALS]
 
 
+def test_decimals_need_values_for_the_torques_too(write_yaml):
+    """A transcendental pose (q = 0.8) with the lengths given and the masses not: the joint
+    cost's q̈ needs only the lengths, but τ = M q̈ + h needs the masses, so decimals, which are
+    numbers throughout, are not on the plan; the closed form at the lengths' values is."""
+    text = (TEXTBOOK.replace("q: [pi/4, pi/2, -pi/2]", "q: [4/5, 1/2, -3/10]")
+            .replace("costs: [joint, absolute, inertia, torque]", "costs: [joint]"))
+    for k, v in (("l1", "1"), ("l2", "1/2"), ("l3", "1/4")):
+        text = text.replace(f"{k}: {{unit: m}}", f"{k}: {{value: {v}, unit: m}}")
+    a = load(write_yaml(text))
+    d = derivation(a)
+    (cost,) = a.costs
+    b = task_rhs(d.state, a.pdd)
+    assert [m for m, _ in solutions.strategy(cost, d.state, b, a.values)] == [AT_VALUES]
+    s = d.solutions["joint"]
+    assert s.method == AT_VALUES and not s.qdd.free_symbols
+    masses = {a.parameters[k].symbol for k in ("m1", "m2", "m3", "g")}
+    assert s.tau.free_symbols <= masses and s.tau.free_symbols
+    point = {**a.values, **{m: sp.Rational(3, 2) for m in masses}}
+    for residual in _kkt(d, s, point):
+        assert np.max(np.abs(residual)) < 1e-9
+
+
 HANG_PRONE = """\
 name: hang_prone
 parameters:
@@ -253,6 +276,28 @@ def test_an_attempt_ends_in_its_default_and_passes_an_enclosing_limit_on():
     with pytest.raises(budget.OutOfTime):  # the outer limit's, not the attempt's to swallow
         with budget.limit(0.2):
             budget.attempt(60, forever, default="fallback")
+
+
+def test_an_alarm_during_a_limits_own_exit_leaves_no_deadline_behind(fake_clock, monkeypatch):
+    """The timer repeats once a deadline has passed, so its alarm can arrive while a limit is
+    being closed; raised there, it would keep the closed limit's deadline, and the enclosing
+    attempt would take it for its caller's and pass it on. Here an alarm arrives at the moment
+    the deadline is removed."""
+    class Deadlines(list):
+        def pop(self, *args):
+            budget._alarm(signal.SIGPROF, sys._getframe(1))  # delivered in the limit's exit
+            return super().pop(*args)
+
+    monkeypatch.setattr(budget, "_deadlines", Deadlines())
+
+    def late():
+        fake_clock.now += 10  # the work ends after its limit ran out
+        return "done"
+    with budget.limit(1e6):  # (the fake clock runs fast in spend_forever)
+        assert budget.attempt(1.0, late) == "done"
+        assert len(budget._deadlines) == 1  # the attempt's own deadline is gone
+        assert budget.attempt(1.0, fake_clock.spend_forever, default="fallback") == "fallback"
+    assert budget._deadlines == []
 
 
 @pytest.mark.parametrize("read", ["stored", "written"])

@@ -86,7 +86,7 @@ def _edition_jobs(results: dict[str, Any], folder: Path, series: dict[str, Any] 
     needs = _needs(results, edition)
     sols = results["solutions"]
     n = results["robot"]["dof"]
-    for key, symbol, unit in (("qdd", "q̈", "rad/s²"), ("tau", "τ", "N·m")):
+    for key, symbol, unit in (("qdd", "q̈", "rad/s²"), ("tau", "τ", "N·m")) if sols else ():
         values = {names[cid]: [e["value"] for e in s[key]] for cid, s in sols.items()}
         path = file(STILL[key])
         if any(v is None for vals in values.values() for v in vals):

@@ -209,9 +209,17 @@ def strategy(cost: Cost, state: State, b: sp.Matrix, values: dict) -> list[tuple
         if len(symbols) <= MAX_SYMBOLS_WITH_VALUES:
             plan.append((CLOSED_FORM, {}))
         plan.append((AT_VALUES, known))
-    if not unknown:
+    if not unknown and not (_torque_symbols(state) - set(values)):
+        # τ = M q̈ + h is computed from the decimals too: M and h need numbers as well
         plan.append((DECIMALS, known))
+    elif not unknown and not plan:
+        plan.append((AT_VALUES, known))
     return plan
+
+
+def _torque_symbols(state: State) -> set:
+    """The parameters of τ = M q̈ + h beyond those of q̈."""
+    return {s for m in (state.M, state.h) for s in m.free_symbols if s.is_Symbol}
 
 
 def _cost_symbols(cost: Cost, state: State, b: sp.Matrix) -> set:
