@@ -121,10 +121,6 @@ def compute(assignment: Assignment, options: Options, *, digest: str | None = No
     (results.figure_data and the motion's series), so that they can be drawn while the LaTeX
     of results.json is printed and the checks run. `derived` and `checked`: the derivation and
     the checks' results, where the caller has them already (a variant's, as it was drawn)."""
-    if isinstance(assignment.robot, Chain) and options.claims:
-        raise InputError("the claims of a submission on an arm given as a DH table are not "
-                         "judged yet", file=str(options.claims),
-                         accepted="results without --claims for such an arm")
     start = time.perf_counter()
     d = derived if derived is not None else derivation(assignment, seconds=options.budget,
                                                         log=log)
@@ -156,17 +152,9 @@ def compute(assignment: Assignment, options: Options, *, digest: str | None = No
         from .checks import require_passed, run_checks  # scipy: only when checking
         start = time.perf_counter()
         values = {s: a.values.get(s, 1) for s in a.symbols.values()}
-        if isinstance(a.robot, Chain):  # a DH table: its arm's checks, no random arms yet
-            from .checks.chain_suite import run_chain_checks
-            checks = require_passed(run_chain_checks(a.robot, values, a.q, a.qd, a.pdd,
-                                                     d.solutions, model=d.model,
-                                                     random_cases=options.random_cases,
-                                                     stored=True, log=log))
-        else:
-            checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
-                                               model=d.model,
-                                               random_cases=options.random_cases,
-                                               stored=True, log=log))
+        checks = require_passed(run_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions,
+                                           model=d.model, random_cases=options.random_cases,
+                                           stored=True, log=log))
         log(f"checks  {time.perf_counter() - start:6.2f} s  {len(checks)} checks passed")
     judged, notation, submission = None, None, None
     if options.claims:

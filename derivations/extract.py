@@ -356,7 +356,7 @@ def extract(submission: Path, assignment_path: Path, out: Path | None = None) ->
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"not UTF-8 text (byte {exc.start})", file=str(submission)) from None
-    d = derivation(load(assignment_path, spatial=False))
+    d = derivation(load(assignment_path))
     matches, formulas, unmatched, aliases = read_equations(text, Matcher(d), str(submission))
     folder = Path(out).parent if out is not None else Path.cwd()
     draft = render_draft(submission, raw, assignment_path, folder, matches, unmatched,
@@ -460,7 +460,7 @@ class Matcher:
         return cost is not None and self.d.solutions[cost].cost.kind == "torque"
 
     def _reads(self, relation: str, kind: str) -> bool:
-        shapes = {n: sh for _, n, sh, _ in method_symbols(self.d.model.dof, kind)}
+        shapes = {n: sh for _, n, sh, _ in method_symbols(self.d.model.dof, self.d.model.p.rows, kind)}
         try:
             return all(parse_matrix_formula(side, shapes).shape == (self.d.model.dof,) * 2
                        for side in sides(relation)[:2])
@@ -473,7 +473,7 @@ class Matcher:
         applied = re.fullmatch(r"\s*(?:[A-Za-z]|\\mathcal\{[A-Z]\})\s*\([^()]*\)\s*", lhs)
         lhs = re.sub(r"\s*\([^()]*\)\s*$", "", lhs.strip()) if applied else lhs.strip()
         for kind in (("torque", "weighted") if torque else ("weighted",)):
-            symbols = method_symbols(self.d.model.dof, kind)
+            symbols = method_symbols(self.d.model.dof, self.d.model.p.rows, kind)
             shapes = {name: shape for _, name, shape, _ in symbols}
             if applied and shapes.get(lhs) not in (None, (1, 1)) and "\\lambda" in rhs:
                 lhs = "L"    # G(q, λ) = …: a Lagrangian named like the gravity torques G
@@ -688,13 +688,14 @@ class FormulaMatch:
         return out
 
 
-def method_symbols(n: int, kind: str = "weighted") -> list[tuple]:
+def method_symbols(n: int, m: int, kind: str = "weighted") -> list[tuple]:
     """The symbols of the method as the problem sheet writes them: (as written, canonical
-    name, shape, assumptions), for a cost on q̈ (`weighted`) or on τ (`torque`)."""
+    name, shape, assumptions), for an arm of n joints and a task of m rows and a cost on q̈
+    (`weighted`) or on τ (`torque`)."""
     out = [("W", "W", (n, n), ("symmetric", "positive_definite")),
-           ("J", "J", (2, n), ("full_row_rank",)),
-           ("\\ddot{q}", "qddot", (n, 1), ()), ("\\ddot{p}", "pddot", (2, 1), ()),
-           ("\\lambda", "lambda", (2, 1), ()), ("I", "I", (n, n), ())]
+           ("J", "J", (m, n), ("full_row_rank",)),
+           ("\\ddot{q}", "qddot", (n, 1), ()), ("\\ddot{p}", "pddot", (m, 1), ()),
+           ("\\lambda", "lambda", (m, 1), ()), ("I", "I", (n, n), ())]
     if kind == "torque":
         out += [("H", "H", (n, n), ("symmetric", "positive_definite")),
                 ("M", "M", (n, n), ("symmetric", "positive_definite")),

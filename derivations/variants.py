@@ -155,7 +155,7 @@ def find(source: Path, assignment: Assignment, seed: int, number: int, folder: P
         text = variant_text(Path(source), assignment, vid, values)
         path.write_text(text, encoding="utf-8")
         try:
-            candidate = load(path, spatial=False)
+            candidate = load(path)
         except InputError:
             continue
         found = accepted(candidate, random_cases=random_cases, with_checks=True)

@@ -1,6 +1,6 @@
 """The report of a spatial arm: its pose's geometry against the numeric transforms, its figure
 of four views, its problem and model in both editions, every published equation checked
-against results.json, and the commands that do not take such an arm yet."""
+against results.json, and the motion, which such an arm does not have yet."""
 import json
 import subprocess
 import sys
@@ -139,14 +139,18 @@ def test_a_spatial_report_is_rendered_again_from_its_results(built, tmp_path):
         (built / "spatial_four.md").read_text()
 
 
-def test_the_commands_that_do_not_take_a_spatial_arm_say_so(tmp_path):
-    """Variants (and grading, and claims) of a spatial arm: one clear message, exit 2,
-    nothing written."""
-    run = _cli("variants", SPATIAL, "--count", "2", "--seed", "1", "--out", tmp_path / "v")
+def test_a_motion_of_a_spatial_arm_is_refused_with_its_line(tmp_path):
+    """A trajectory is simulated for planar arms only: one clear message naming the key and
+    its line, exit 2, nothing written."""
+    text = SPATIAL.read_text() + "trajectory:\n  duration: 1\n"
+    path = tmp_path / "moving.yaml"
+    path.write_text(text)
+    line = text.splitlines().index("trajectory:") + 1
+    run = _cli("results", path, "--out", tmp_path / "out")
     assert run.returncode == 2
-    assert "a spatial arm (a DH table or a URDF file) has its results, report, code and " \
-           "problem sheet, but not yet this command's outputs" in run.stderr
-    assert not (tmp_path / "v").exists()
+    assert f"{path}:{line}: trajectory" in run.stderr
+    assert "a motion is not yet simulated for a spatial arm" in run.stderr
+    assert not (tmp_path / "out").exists()
 
 
 @given(st.integers(-10**6, 10**6), st.integers(1, 10**5))

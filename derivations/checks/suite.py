@@ -444,8 +444,16 @@ def run_checks(robot: Robot, values: dict, q, qd, pdd, solutions: dict, *,
     and solved by symbolic.solutions, as the assignment is;
     `stored`: keep their results in the store and read them back (checks.stored), since
     every assignment's build computes the same ones. `log(line)`, if given, gets a line per
-    group of checks.
+    group of checks. A spatial arm (spec.chain) has checks of its own (checks.chain_suite).
     """
+    from ..spec.chain import Chain
+    if isinstance(robot, Chain):
+        from ..symbolic import chain
+        from .chain_suite import run_chain_checks
+        return run_chain_checks(robot, values, q, qd, pdd, solutions,
+                                model=chain.derive(robot) if model is None else model,
+                                random_cases=random_cases, sampled_states=sampled_states,
+                                seed=seed, stored=stored, log=log)
     own, random_seed = np.random.SeedSequence(seed).spawn(2)
     collector = Collector()
     model = derive(robot) if model is None else model

@@ -96,14 +96,14 @@ class Contexts:
                                              f"cannot read {text!r}: {exc.message}",
                                              "equations symbol = expression") from None
             givens.append((name, rhs, text))
-        n = self.case.n
+        n, m = self.case.n, self.case.derivation.model.p.rows  # joints, task rows
         display = dict(DISPLAY)
         display.update({s.name: s.written for s in spec.symbols})
         ctx = FormulaContext(spec.key, shapes, assume, givens, display=display)
         if "p" in shapes and "q" in shapes:
             ctx.kinematic = True
             for name, shape in (("q", (n, 1)), ("qdot", (n, 1)), ("qddot", (n, 1)),
-                                ("p", (2, 1)), ("pdot", (2, 1)), ("pddot", (2, 1)), ("J", (2, n))):
+                                ("p", (m, 1)), ("pdot", (m, 1)), ("pddot", (m, 1)), ("J", (m, n))):
                 if shapes.setdefault(name, shape) != shape:
                     raise Unparsed(f"the context's {name} is {shapes[name]}, but the assignment's "
                                    f"arm gives {shape}")
@@ -190,5 +190,6 @@ class Contexts:
         env["q"] = q.reshape(-1, 1)
         args = [*values, *q, *env["qdot"].ravel(), *env["qddot"].ravel()]
         p, J, pdot, pddot = (np.array(f(*args), dtype=float) for f in self._kinematics)
-        env.update(p=p.reshape(2, 1), J=J.reshape(2, case.n), pdot=pdot.reshape(2, 1),
-                   pddot=pddot.reshape(2, 1))
+        m = case.derivation.model.p.rows
+        env.update(p=p.reshape(m, 1), J=J.reshape(m, case.n), pdot=pdot.reshape(m, 1),
+                   pddot=pddot.reshape(m, 1))

@@ -92,11 +92,11 @@ class Reference:
         """The shape of a quantity, without its value."""
         if (quantity, cost) in self._values:
             return self._values[(quantity, cost)][0].shape
-        n = self.derivation.model.dof
+        n, m = self.derivation.model.dof, self.derivation.model.p.rows  # joints, task rows
         base = quantity.removesuffix("_general")
-        return {"qdd": (n, 1), "tau": (n, 1), "lambda": (2, 1), "cost": (1, 1),
-                "M": (n, n), "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (2, n),
-                "p": (2, 1), "Jdot_qd": (2, 1), "tau_of_qdd": (n, 1)}[base]
+        return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1),
+                "M": (n, n), "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n),
+                "p": (m, 1), "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[base]
 
     def numbers(self, quantity: str, cost: str | None) -> np.ndarray:
         """A quantity at the assignment's parameter values, in floating point, flat."""
@@ -262,7 +262,7 @@ class Reference:
         if quantity not in ("qdd", "tau", "lambda") or cost not in self.derivation.solutions:
             return None
         st = self.derivation.state
-        n = st.M.rows
+        n, m = st.J.cols, st.J.rows  # joints, task rows
         if self._numeric is None:
             b = sp.Matrix(self.derivation.assignment.pdd) - st.Jdot_qd
             self._numeric = sp.lambdify(self.params, [*st.M, *st.h, *st.J, *b], "numpy")
@@ -274,8 +274,8 @@ class Reference:
             flat = np.stack(entries, axis=-1) if entries else np.zeros(batch + (0,))
             M = flat[..., :n * n].reshape(batch + (n, n))
             h = flat[..., n * n:n * n + n]
-            J = flat[..., n * n + n:n * n + 3 * n].reshape(batch + (2, n))
-            b = flat[..., n * n + 3 * n:]
+            J = flat[..., n * n + n:n * n + n + m * n].reshape(batch + (m, n))
+            b = flat[..., n * n + n + m * n:]
             if cost not in self._weights:  # a weight is numbers, the same at every value
                 self._weights[cost] = numeric_cost(self.derivation.solutions[cost].cost,
                                                    self.derivation.assignment.values)
@@ -293,7 +293,7 @@ class Reference:
         state = d.state
         if not gravity:
             state = replace(state, g=sp.zeros(*state.g.shape), h=state.C * state.qd)
-        b = sp.Matrix(d.assignment.pdd) - (state.Jdot_qd if drift else sp.zeros(2, 1))
+        b = sp.Matrix(d.assignment.pdd) - (state.Jdot_qd if drift else sp.zeros(*state.Jdot_qd.shape))
         (s,) = solve_many([d.solutions[cost].cost], state, b, d.assignment.values)
         return s
 

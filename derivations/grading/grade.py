@@ -271,7 +271,7 @@ def _grade_one(sub: Submission | None, student: Student | None, problems: Proble
                     marked = mark(claims, key, problem.results.derivation, problem.reference,
                                   assignment_names=(), variant=variant)
             else:
-                claims = read_claims(sub.path, problems.base.robot.dof)
+                claims = read_claims(sub.path, problems.base.robot.dof, len(problems.base.pdd))
                 variant = variant if student is not None else claims.variant
                 problem = problems.get(variant, source=sub.source)
                 with budget.limit(STUDENT_SECONDS):

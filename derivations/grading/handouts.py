@@ -68,7 +68,7 @@ def write_variants(assignment_path: Path, out: Path, *, count: int, seed: int,
                          "variant's id is <seed>-<number>, the seed of at most nine digits)")
     out = Path(out)
     check_target(out)
-    base = load(assignment_path, spatial=False)
+    base = load(assignment_path)
     if base.variants is None:
         raise base.fail("variants", "the assignment has no variants block",
                         "variants: {parameters: ..., q: ..., qd: ...} (see README.md)")
@@ -183,7 +183,7 @@ def _build(work: tuple, number: int) -> tuple[Variant, float]:
     """Variant `number` built into a staging folder beside its own and moved into place."""
     source, seed, out, options = work
     start = time.perf_counter()
-    base = load(source, spatial=False)
+    base = load(source)
     vid = variant_id(seed, number)
     target = out / vid
     with staging_folder(target) as staging:

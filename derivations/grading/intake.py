@@ -220,9 +220,10 @@ def kind_of(path: Path) -> str:
     return "claims" if Path(path).suffix.lower() in CLAIMS_SUFFIXES else "write_up"
 
 
-def read_claims(path: Path, joints: int) -> ClaimsFile:
-    """A claims file or a filled answer sheet."""
-    return read_sheet(path, joints) if is_sheet(path) else read(path)
+def read_claims(path: Path, joints: int, rows: int) -> ClaimsFile:
+    """A claims file or a filled answer sheet (of an arm of `joints` joints and a task of
+    `rows` rows)."""
+    return read_sheet(path, joints, rows) if is_sheet(path) else read(path)
 
 
 def read_write_up(path: Path, derivation, source: str | None = None

@@ -168,7 +168,7 @@ def _checks(numbers: dict, a: Assignment, data: dict) -> bool:
     try:
         M = np.array(numbers[("M", None)], dtype=float).reshape(n, n)
         h = np.array(numbers[("h", None)], dtype=float)
-        J = np.array(numbers[("J", None)], dtype=float).reshape(2, n)
+        J = np.array(numbers[("J", None)], dtype=float).reshape(len(a.pdd), n)
         b = np.array([float(x) for x in a.pdd]) - np.array(numbers[("Jdot_qd", None)],
                                                            dtype=float)
         costs = {c.id: c for c in a.costs}

@@ -73,11 +73,11 @@ class Problems:
             bases = sorted((self.path.parent / BASE).glob("*.yaml"))
             if len(bases) == 1:
                 self.base_folder = bases[0].parent
-                self.base = load(bases[0], spatial=False)
+                self.base = load(bases[0])
             else:
-                self.base = load(next(iter(self.index.values())), spatial=False)
+                self.base = load(next(iter(self.index.values())))
         else:
-            self.base = load(self.path, spatial=False)
+            self.base = load(self.path)
         self._solved: dict[str | None, Problem | InputError] = {}
         self._base_derivation = None
 

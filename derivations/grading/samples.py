@@ -32,7 +32,7 @@ def write_class(assignment: Path, folder: Path, count: int, *, seed: int = 0,
                 wrong: float = 0.3) -> list[Path]:
     """`count` claims files (student001.yaml, ...) answering `assignment` in `folder`; each
     value is wrong with probability `wrong`. The files name the assignment by a relative path."""
-    d = derivation(load(assignment, spatial=False))
+    d = derivation(load(assignment))
     folder.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(seed)
     values = d.assignment.values
@@ -127,7 +127,7 @@ def write_mixed_class(assignment: Path, folder: Path, count: int, *, seed: int =
     from ..notation import cost_letters
     from .rubric import read_rubric
     from .sheet import write_sheet
-    a = load(assignment, spatial=False)
+    a = load(assignment)
     d = derivation(a)
     folder.mkdir(parents=True, exist_ok=True)
     rubric = folder.parent / "rubric.yaml"

@@ -43,10 +43,11 @@ _BLANK = re.compile(r"^\s*(?:[-*]\s+)?`?([A-Za-z_][A-Za-z0-9_]*(?:/[A-Za-z0-9_.*
                     r"(?:=|:)\s?(.*)$")
 
 
-def _shape(quantity: str, n: int) -> tuple[int, int]:
-    return {"qdd": (n, 1), "tau": (n, 1), "lambda": (2, 1), "cost": (1, 1), "M": (n, n),
-            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (2, n), "p": (2, 1),
-            "Jdot_qd": (2, 1), "tau_of_qdd": (n, 1)}[quantity.removesuffix("_general")]
+def _shape(quantity: str, n: int, m: int) -> tuple[int, int]:
+    """The shape of a quantity of an arm of n joints and a task of m rows."""
+    return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1), "M": (n, n),
+            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n), "p": (m, 1),
+            "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[quantity.removesuffix("_general")]
 
 
 def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str) -> dict:
@@ -68,7 +69,7 @@ def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str)
         return s
 
     for item in key.items:
-        rows, cols = _shape(item.quantity, n) if item.kind == "value" else (None, None)
+        rows, cols = _shape(item.quantity, n, len(assignment.pdd)) if item.kind == "value" else (None, None)
         unit = QUANTITY_UNITS.get(item.quantity or "")
         section(item.cost)["entries"].append({
             "name": item.name, "kind": item.kind, "quantity": item.quantity, "rows": rows,
@@ -103,7 +104,7 @@ def write_sheet(source: Path, out: Path, *, rubric: Path | None = None, edition:
                              file=str(source), accepted="an assignment file, or a variant's "
                                                         "folder <variants>/<id>/")
         source = found[0]
-    assignment = load(source, spatial=False)
+    assignment = load(source)
     key = (read_rubric(rubric) if rubric is not None else Rubric()).key(
         [c.id for c in assignment.costs])
     ctx = sheet_context(assignment, key, _variant_of(assignment), edition)
@@ -132,10 +133,10 @@ def is_sheet(path: Path) -> bool:
     return f"<!-- {MARKER}" in head
 
 
-def read_sheet(path: Path, joints: int = 3) -> ClaimsFile:
+def read_sheet(path: Path, joints: int = 3, rows: int = 2) -> ClaimsFile:
     """A filled answer sheet as a claims file: one claim per item answered, its id the item's
-    (qdd/joint is the claim qdd.joint); `joints`, the arm's, for the shapes of the method's
-    symbols a formula is read in."""
+    (qdd/joint is the claim qdd.joint); `joints` and `rows`, the arm's and the task's, for the
+    shapes of the method's symbols a formula is read in."""
     path = Path(path)
     source = str(path)
     if path.suffix.lower() in (".yaml", ".yml"):
@@ -160,7 +161,7 @@ def read_sheet(path: Path, joints: int = 3) -> ClaimsFile:
         found = _blanks(page)
     claims = []
     for name, (value, line) in found.items():
-        claim = _claim(name, value, len(claims), joints)
+        claim = _claim(name, value, len(claims), joints, rows)
         if claim is not None:
             claims.append(claim)
     if not claims:
@@ -203,7 +204,7 @@ _VALUE_NAMES = {"M_general", "C_general", "g_general", "J_general", "p_general",
                 "Jdot_qd_general", "tau_of_qdd", "M", "g", "C", "h", "J", "p", "Jdot_qd"}
 
 
-def _claim(name: str, value: Any, index: int, joints: int):
+def _claim(name: str, value: Any, index: int, joints: int, rows: int):
     """The claim answering item `name` with `value` (None for a blank left empty)."""
     if value is None or (isinstance(value, str) and not value.strip()):
         return None
@@ -219,7 +220,7 @@ def _claim(name: str, value: Any, index: int, joints: int):
         if latex is None:
             return None
         lhs, rhs = split_relation(latex)
-        context = method_context(joints)
+        context = method_context(joints, rows)
         if head == "definition":
             return DefinitionClaim(index=index, id=cid, section=tail, cost=tail,
                                    rhs=rhs, lhs=lhs or "", latex=latex, context=context)
@@ -252,10 +253,10 @@ def _latex(value: Any) -> str | None:
     return text_ if "\\" in text_ else None
 
 
-def method_context(n: int) -> Context:
+def method_context(n: int, m: int) -> Context:
     """The symbols a formula of the method is read in, as the problem sheet names them (W, J,
-    q̈, p̈, λ, I: extract.method_symbols) for an arm of `n` joints."""
+    q̈, p̈, λ, I: extract.method_symbols) for an arm of `n` joints and a task of `m` rows."""
     from ..extract import method_symbols
     symbols = tuple(ContextSymbol(w, name, shape, tuple(a))
-                    for w, name, shape, a in method_symbols(n))
-    return Context(symbols, (), f"method-{n}")
+                    for w, name, shape, a in method_symbols(n, m))
+    return Context(symbols, (), f"method-{n}-{m}")

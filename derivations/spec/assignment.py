@@ -207,10 +207,9 @@ def _is_positive(expr: sp.Expr, values: dict) -> bool | None:
     return bool(at > 0)
 
 
-def load(path: str | Path, *, spatial: bool = True) -> Assignment:
-    """Read and validate an assignment file. A spatial arm (a DH table, `robot.dh`, or a URDF
-    file, `robot.urdf`) is refused where not `spatial`: the commands whose outputs are of
-    planar arms only so far (variants, grading, claims) say so."""
+def load(path: str | Path) -> Assignment:
+    """Read and validate an assignment file: a planar arm (`robot.links`) or a spatial one (a
+    DH table, `robot.dh`, or a URDF file, `robot.urdf`)."""
     source = str(path)
     data, lines, digest = read_yaml(Path(path), source)
     r = _Reader(source, lines)
@@ -236,13 +235,6 @@ def load(path: str | Path, *, spatial: bool = True) -> Assignment:
     r.values = values
 
     if isinstance(top["robot"], dict) and {"dh", "joints", "urdf"} & set(top["robot"]):
-        if not spatial:
-            raise r.fail("robot.urdf" if "urdf" in top["robot"] else
-                         "robot.dh" if "dh" in top["robot"] else "robot.joints",
-                         "a spatial arm (a DH table or a URDF file) has its results, report, "
-                         "code and problem sheet, but not yet this command's outputs "
-                         "(variants, grading, claims)",
-                         accepted="a planar arm: robot: {gravity: [x, y], links: [...]}")
         return _spatial(r, top, name, title, course, description, parameters, values, digest,
                         source, lines)
     robot_data = r.mapping(top["robot"], "robot", {"gravity", "links"}, {"gravity", "links"})
@@ -308,10 +300,10 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
         raise r.fail("robot.joints", f"{n} joints cannot give the tool point every "
                      "acceleration in space", accepted=f"3 to {chain.MAX_JOINTS} joints (more "
                      "than 3 make the arm redundant, and the costs choose among the motions)")
-    for key in ("trajectory", "variants"):
-        if top.get(key) is not None:
-            raise r.fail(key, f"{key} is not yet read for an arm given as a DH table",
-                         accepted="an assignment without it, or a planar arm (robot.links)")
+    if top.get("trajectory") is not None:
+        raise r.fail("trajectory", "a motion is not yet simulated for a spatial arm",
+                     accepted="an assignment without it, or a planar arm (robot.links)")
+    variants = read_variants(top.get("variants"), r, n, parameters)
     costs = _costs(r, top.get("costs", ["joint", "inertia", "torque"]), n, values)
     for i, cost in enumerate(costs):
         if cost.rule == "absolute":
@@ -322,7 +314,7 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
     return Assignment(name=name, title=title, course=course, description=description,
                       parameters=parameters, robot=robot, q=q, qd=qd, pdd=pdd, costs=costs,
                       source=source, sha256=digest, lines=lines, editions=editions,
-                      trajectory=None, variants=None)
+                      trajectory=None, variants=variants)
 
 
 def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:
