@@ -193,6 +193,52 @@ def test_a_planar_arm_as_a_table_has_the_planar_model(convention):
         assert getattr(spatial, name)[2, :] == sp.zeros(1, getattr(spatial, name).cols)
 
 
+HOMEWORK_AS_A_TABLE = """\
+name: homework_table
+parameters:
+  l: {value: 1.0, unit: m}
+  m: {value: 1.0, unit: kg}
+  g: {value: 9.81, unit: m/s^2}
+robot:
+  dh: standard
+  gravity: [0, -g, 0]
+  joints:
+    - {type: revolute, a: l, mass: m, com: [-l/2, 0, 0], inertia: {rod: l}}
+    - {type: revolute, a: l, mass: m, com: [-l/2, 0, 0], inertia: {rod: l}}
+    - {type: revolute, a: l, mass: m, com: [-l/2, 0, 0], inertia: {rod: l}}
+state:
+  q: [-pi/4, pi/2, -pi/2]
+  qd: [1/2, -1, 1/4]
+task:
+  rows: [x, y]
+  pdd: [-1, 0]
+costs: [joint, inertia, torque]
+"""
+
+
+def test_the_homework_as_a_table_of_a_planar_task_has_the_homeworks_answers(tmp_path):
+    """The homework's three rods in the plane z = 0 as a standard DH table whose task is the
+    tool point's x and y (`task.rows`), moving: exactly the planar derivation's q̈, τ and λ
+    for every cost."""
+    path = tmp_path / "homework_table.yaml"
+    path.write_text(HOMEWORK_AS_A_TABLE)
+    table = derivation(load(path))
+    flat_text = ((ROOT / "data" / "homework.yaml").read_text()
+                 .replace("qd: [0, 0, 0]", "qd: [1/2, -1, 1/4]")
+                 .replace("costs: [joint, absolute, inertia, torque]",
+                          "costs: [joint, inertia, torque]"))
+    flat_text = flat_text[:flat_text.index("# A whole motion")] if "# A whole motion" in \
+        flat_text else flat_text
+    (tmp_path / "homework.yaml").write_text(flat_text)
+    flat = derivation(load(tmp_path / "homework.yaml"))
+    assert table.model.J.shape == (2, 3)
+    for cid in ("joint", "inertia", "torque"):
+        for name in ("qdd", "tau", "lam"):
+            difference = getattr(table.solutions[cid], name) - getattr(flat.solutions[cid], name)
+            assert difference.applyfunc(sp.simplify) == \
+                sp.zeros(*difference.shape), (cid, name)
+
+
 # --- an assignment's DH table -----------------------------------------------------------------
 
 SPATIAL = ROOT / "data" / "spatial_four.yaml"
@@ -308,6 +354,13 @@ def test_a_results_file_says_how_many_rows_its_task_has(tmp_path):
     (("  pdd: [1/2, 0, -1]", "  pdd: [1/2, 0, -1]\ncosts: [joint, absolute]"), "costs[1]",
      "absolute angles in the plane"),
     (("  gravity: [0, 0, -g]", "  gravity: [0, -g]"), "robot.gravity", "expected 3 components"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [x, z]\n  pdd: [1/2, 0, -1]"), "task.pdd",
+     "expected 2 components (x, z), one per task.rows"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [z, x]\n  pdd: [1/2, 0]"), "task.rows", "out of order"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [x, wx]\n  pdd: [1/2, 0]"), "task.rows",
+     "expected coordinates of the tool point"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [y, y]\n  pdd: [1/2, 0]"), "task.rows",
+     "expected coordinates of the tool point"),
 ])
 def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
     path = tmp_path / "arm.yaml"
@@ -318,6 +371,35 @@ def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
         load(path)
     assert caught.value.key == key and words in caught.value.message, caught.value
     assert caught.value.accepted
+
+
+@pytest.mark.parametrize("rows", [("x", "z"), ("y",), ("x", "y")])
+def test_a_task_of_some_of_the_tool_points_coordinates_is_those_rows(tmp_path, rows):
+    """`task.rows` keeps the rows of p, J and J̇q̇ it names, the rest of the model as it is;
+    the checks against Newton–Euler, which read the same rows, pass, and every cost's q̈
+    gives the tool point the p̈ of those rows."""
+    full = derivation(load(SPATIAL))
+    text = SPATIAL.read_text().replace(
+        "  pdd: [1/2, 0, -1]", f"  rows: [{', '.join(rows)}]\n  pdd: [{', '.join(['1/2'] * len(rows))}]")
+    path = tmp_path / "rows.yaml"
+    path.write_text(text)
+    a = load(path)
+    d = derivation(a)
+    keep = ["xyz".index(r) for r in rows]
+    assert d.model.p == full.model.p.extract(keep, [0])
+    assert d.model.J == full.model.J.extract(keep, list(range(4)))
+    assert d.model.Jdot_qd == full.model.Jdot_qd.extract(keep, [0])
+    assert d.model.M == full.model.M and d.model.C == full.model.C
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    checks = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                              random_cases=0)
+    assert checks and all(c["passed"] for c in checks), [c["name"] for c in checks
+                                                          if not c["passed"]]
+    numeric = ne.NumericChain.of(a.robot, a.values)
+    q, qd = (np.array([float(x) for x in v]) for v in (a.q, a.qd))
+    for s in d.solutions.values():
+        qdd = np.array([float(e.xreplace(a.values)) for e in s.qdd])
+        assert np.allclose(ne.tool_acceleration(numeric, q, qd, qdd), 0.5, atol=1e-12)
 
 
 def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():

@@ -139,6 +139,29 @@ def test_a_spatial_report_is_rendered_again_from_its_results(built, tmp_path):
         (built / "spatial_four.md").read_text()
 
 
+def test_the_report_of_a_task_of_some_coordinates_names_them(tmp_path):
+    """The elbow with a task of its tool point's x and z (`task.rows`): redundant by one, the
+    problem and the model say which coordinates p holds, the figure draws the free y of p̈ as
+    0, and every equation of both editions is the computation."""
+    text = (ROOT / "data" / "elbow.yaml").read_text()
+    assert "  pdd: [1, 0, -1/2]" in text
+    path = tmp_path / "elbow.yaml"
+    path.write_text(text.replace("  pdd: [1, 0, -1/2]", "  rows: [x, z]\n  pdd: [1, -1/2]"))
+    out = tmp_path / "out"
+    run = _cli("build", path, "--out", out, "--random-cases", "5", "--edition", "en,zh",
+               "--formats", "pdf")
+    assert run.returncode == 0, run.stderr
+    md = " ".join((out / "elbow.md").read_text().split())
+    assert "the $x$ and $z$ coordinates of its tool point (its $y$ is free), so it is " \
+           "redundant by 1" in md
+    assert "$p_{1}$ its $x$ and $p_{2}$ its $z$" in md
+    assert "$x$、$z$ 坐标（$y$ 不受约束）" in (out / "elbow.zh.md").read_text()
+    results = json.loads((out / "results.json").read_text())
+    assert results["robot"]["task"] == ["x", "z"] and len(results["state"]["pdd"]) == 2
+    checked = verify_report(out, results)
+    assert not checked.problems, checked.problems[:3]
+
+
 def test_a_motion_of_a_spatial_arm_is_refused_with_its_line(tmp_path):
     """A trajectory is simulated for planar arms only: one clear message naming the key and
     its line, exit 2, nothing written."""

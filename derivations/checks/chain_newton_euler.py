@@ -45,6 +45,7 @@ class NumericChain:
     inertia: np.ndarray    # (n, 3, 3) about the centre of mass, frame i
     gravity: np.ndarray    # (3,)
     tool: np.ndarray       # (3,) in frame n
+    rows: tuple = (0, 1, 2)  # the tool point's coordinates the task prescribes
 
     origins: list | None = None        # per joint, its (k, 6) x, y, z, roll, pitch, yaw: URDF
     axis: np.ndarray | None = None     # (n, 3) unit axes in the joints' frames
@@ -67,7 +68,7 @@ class NumericChain:
                    inertia=np.array([[[at(j.inertia[r, k]) for k in range(3)] for r in range(3)]
                                      for j in js]),
                    gravity=np.array([at(x) for x in chain.gravity]),
-                   tool=np.array([at(x) for x in chain.tool]))
+                   tool=np.array([at(x) for x in chain.tool]), rows=tuple(chain.rows))
 
     @property
     def dof(self) -> int:
@@ -195,23 +196,26 @@ def velocity_torques(chain: NumericChain, q, qd) -> np.ndarray:
 
 
 def tool_position(chain: NumericChain, q) -> np.ndarray:
+    """The tool point's coordinates the task prescribes (chain.rows)."""
     T = transforms(chain, np.asarray(q, float))[-1]
-    return T[:3, :3] @ chain.tool + T[:3, 3]
+    return (T[:3, :3] @ chain.tool + T[:3, 3])[list(chain.rows)]
 
 
 def tool_acceleration(chain: NumericChain, q, qd, qdd) -> np.ndarray:
-    """p̈ = J q̈ + J̇ q̇ of the tool point from the forward pass (fixed base)."""
-    return forward_pass(chain, *(np.asarray(x, float) for x in (q, qd, qdd)), np.zeros(3))[3]
+    """p̈ = J q̈ + J̇ q̇ of the tool point from the forward pass (fixed base), in the rows the
+    task prescribes."""
+    return forward_pass(chain, *(np.asarray(x, float) for x in (q, qd, qdd)),
+                        np.zeros(3))[3][list(chain.rows)]
 
 
 def geometric_jacobian(chain: NumericChain, q) -> np.ndarray:
-    """J of the tool point from the joints' axes (3, n): z_j × (p − P_j) for a revolute
-    joint, z_j for a prismatic one."""
+    """J of the tool point from the joints' axes (its rows the task prescribes, by n): z_j ×
+    (p − P_j) for a revolute joint, z_j for a prismatic one."""
     T = transforms(chain, np.asarray(q, float))
     z, P = _axes(chain, T)
     p = T[-1][:3, :3] @ chain.tool + T[-1][:3, 3]
     return np.stack([np.cross(z[j], p - P[j]) if chain.revolute[j] else z[j]
-                     for j in range(chain.dof)], -1)
+                     for j in range(chain.dof)], -1)[list(chain.rows)]
 
 
 def size(chain: NumericChain, q) -> float:

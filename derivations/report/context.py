@@ -315,7 +315,8 @@ def _arm(robot: dict[str, Any]) -> dict[str, Any]:
     its convention, and one row per joint, each number LaTeX (the joint
     variable q_i added to θ_i or d_i by the joint's type)."""
     if "joints" not in robot:
-        return {"spatial": False, "convention": None, "chain": [], "prismatic": []}
+        return {"spatial": False, "convention": None, "chain": [], "prismatic": [],
+                "task_axes": ["x", "y"], "task_free": []}
     rows = []
     for i, j in enumerate(robot["joints"], start=1):
         variable = "theta" if j["type"] == "revolute" else "d"
@@ -334,7 +335,10 @@ def _arm(robot: dict[str, Any]) -> dict[str, Any]:
                      "axis_row": _row(j["axis"]) if "axis" in j else None})
     return {"spatial": True, "convention": robot["dh"], "chain": rows,
             "tool_row": _row(robot["tool"]),
-            "prismatic": [r["i"] for r in rows if not r["revolute"]]}
+            "prismatic": [r["i"] for r in rows if not r["revolute"]],
+            # the tool point's coordinates the task prescribes, and those it leaves free
+            "task_axes": robot["task"],
+            "task_free": [a for a in ("x", "y", "z") if a not in robot["task"]]}
 
 
 def _row(entries: list[dict]) -> str:

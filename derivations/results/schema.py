@@ -30,7 +30,7 @@ ENTRY = {"type": "object", "required": ["latex", "srepr", "value"],
                         "exact_displayed": {"type": "boolean"}}}
 VECTOR = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": MAX_DOF}
 TWO = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 2}
-TASK = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 3}  # the plane, or space
+TASK = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": 3}  # the plane, or space
 THREE = {"type": "array", "items": ENTRY, "minItems": 3, "maxItems": 3}
 MATRIX = {"type": "object", "required": ["latex", "shape", "entries"],
           "properties": {"latex": FORMULA,
@@ -136,12 +136,14 @@ SCHEMA: dict[str, Any] = {
                                                 "required": ["length", "mass", "com",
                                                              "inertia"],
                                                 "additionalProperties": ENTRY}}}},
-            {"type": "object", "required": ["dof", "gravity", "dh", "tool", "joints"],
-             "properties": {"dof": {"type": "integer", "minimum": 3, "maximum": MAX_DOF},
+            {"type": "object", "required": ["dof", "gravity", "dh", "tool", "task", "joints"],
+             "properties": {"dof": {"type": "integer", "minimum": 1, "maximum": MAX_DOF},
                             "gravity": THREE,
                             "dh": {"enum": ["standard", "modified", "urdf"]},
                             "tool": THREE,
-                            "joints": {"type": "array", "minItems": 3, "maxItems": MAX_DOF,
+                            "task": {"type": "array", "items": {"enum": ["x", "y", "z"]},
+                                     "minItems": 1, "maxItems": 3, "uniqueItems": True},
+                            "joints": {"type": "array", "minItems": 1, "maxItems": MAX_DOF,
                                        "items": {"type": "object",
                                                  "required": ["type", "a", "alpha", "d",
                                                               "theta", "mass", "com",
@@ -291,7 +293,8 @@ def _consistent(data: dict, source: str) -> None:
                "state.q": len(data["state"]["q"]), "state.qd": len(data["state"]["qd"])}
     for cid, s in data["solutions"].items():
         lengths |= {f"solutions.{cid}.qdd": len(s["qdd"]), f"solutions.{cid}.tau": len(s["tau"])}
-    task = 3 if arm == "joints" else 2  # a point in space, or in the plane
+    # the tool point's coordinates the task names, or the tip's in the plane
+    task = len(data["robot"]["task"]) if arm == "joints" else 2
     tasks = {"state.pdd": len(data["state"]["pdd"])}
     tasks |= {f"solutions.{cid}.lambda": len(s["lambda"]) for cid, s in data["solutions"].items()}
     for key, length in tasks.items():

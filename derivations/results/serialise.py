@@ -9,7 +9,7 @@ import sympy as sp
 
 from ..notation import latex, srepr
 from ..symbolic import decimals
-from ..spec.chain import Chain
+from ..spec.chain import TASK_ROWS, Chain
 from ..symbolic.derivation import Derivation
 from ..symbolic.solutions import PRINTED_BUDGET, Solution, task_rhs, too_large
 from ..symbolic.steps import Steps
@@ -116,7 +116,9 @@ def figure_data(d: Derivation) -> dict[str, Any]:
         return [{"value": value(e, values)} for e in m]
     return {
         "parameters": parameter_values(a),
-        "robot": {"dof": a.robot.dof, "gravity": numbers(sp.Matrix(a.robot.gravity))},
+        "robot": {"dof": a.robot.dof, "gravity": numbers(sp.Matrix(a.robot.gravity)),
+                  **({"task": [TASK_ROWS[k] for k in a.robot.rows]}
+                     if isinstance(a.robot, Chain) else {})},
         "geometry": geometry(d.assignment),
         "state": {"pdd": numbers(sp.Matrix(a.pdd))},
         # rule and label: how the zh figures name a cost (report.figure_set.cost_names)
@@ -235,6 +237,7 @@ def robot(arm, values: dict) -> dict[str, Any]:
     if isinstance(arm, Chain):
         urdf = arm.convention == "urdf"  # placed by origins and axes, not by a DH row
         return out | {"dh": arm.convention, "tool": vector(sp.Matrix(arm.tool), values),
+                      "task": [TASK_ROWS[k] for k in arm.rows],
                       "joints": [{"type": j.type,
                                   **{k: entry(sp.sympify(getattr(j, k)), values)
                                      for k in ("a", "alpha", "d", "theta", "mass")},

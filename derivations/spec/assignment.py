@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -273,7 +273,8 @@ def load(path: str | Path) -> Assignment:
                       trajectory=trajectory, variants=variants)
 
 
-def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, axes: str):
+def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, axes: str,
+                    task_keys=frozenset({"pdd"})):
     """q, q̇ (numbers, n each; q̇ = 0 when absent) and the task's p̈ (`rows` components)."""
     state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
     q = r.vector(state["q"], "state.q", n, variables)
@@ -284,8 +285,28 @@ def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, ax
             if v.free_symbols:
                 raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
                              accepted="exact numbers such as -pi/4, 0.5 or 1/2")
-    task = r.mapping(top["task"], "task", {"pdd"}, {"pdd"})
+    task = r.mapping(top["task"], "task", set(task_keys), {"pdd"})
     return q, qd, r.vector(task["pdd"], "task.pdd", rows, f"components {axes}")
+
+
+def _task_rows(r: _Reader, top: dict) -> tuple[int, ...]:
+    """The tool point's coordinates a spatial arm's task prescribes (`task.rows`: x, y, z by
+    default), as indices of chain.TASK_ROWS."""
+    task = top.get("task")
+    if not isinstance(task, dict) or "rows" not in task:
+        return (0, 1, 2)
+    names = task["rows"]
+    accepted = ("a list of distinct coordinates of the tool point, in order, from "
+                + ", ".join(chain.TASK_ROWS) + " ([x, z], [x, y, z])")
+    if not isinstance(names, list) or not names or len(set(map(str, names))) != len(names) \
+            or any(name not in chain.TASK_ROWS for name in names):
+        raise r.fail("task.rows", f"expected coordinates of the tool point, got {names!r}",
+                     accepted=accepted)
+    indices = tuple(chain.TASK_ROWS.index(name) for name in names)
+    if list(indices) != sorted(indices):
+        raise r.fail("task.rows", f"the coordinates {names!r} are out of order",
+                     accepted=accepted)
+    return indices
 
 
 def _spatial(r: _Reader, top: dict, name, title, course, description, parameters, values,
@@ -294,12 +315,17 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
     tool point, the costs."""
     robot = chain.read(r, top["robot"], lambda e: bool(_is_positive(e, values)))
     n = robot.dof
-    q, qd, pdd = _state_and_task(r, top, n, "joint variables (one per joint)", 3,
-                                 "(x, y, z)")
-    if n < 3:
+    rows = _task_rows(r, top)
+    robot = replace(robot, rows=rows)
+    axes = "(" + ", ".join(chain.TASK_ROWS[k] for k in rows) + ")"
+    q, qd, pdd = _state_and_task(r, top, n, "joint variables (one per joint)", len(rows),
+                                 axes + (", one per task.rows" if rows != (0, 1, 2) else ""),
+                                 task_keys={"pdd", "rows"})
+    if n < len(rows):
         raise r.fail("robot.joints", f"{n} joints cannot give the tool point every "
-                     "acceleration in space", accepted=f"3 to {chain.MAX_JOINTS} joints (more "
-                     "than 3 make the arm redundant, and the costs choose among the motions)")
+                     f"acceleration of its coordinates {axes}",
+                     accepted=f"{len(rows)} to {chain.MAX_JOINTS} joints (more than {len(rows)} "
+                     "make the arm redundant, and the costs choose among the motions)")
     if top.get("trajectory") is not None:
         raise r.fail("trajectory", "a motion is not yet simulated for a spatial arm",
                      accepted="an assignment without it, or a planar arm (robot.links)")

@@ -53,10 +53,14 @@ class Chain:
     joints: tuple[Joint, ...]
     gravity: tuple[sp.Expr, sp.Expr, sp.Expr]  # the gravitational acceleration, base frame
     tool: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.Integer(0),) * 3  # in frame n
+    rows: tuple[int, ...] = (0, 1, 2)  # the tool point's coordinates the task prescribes
 
     @property
     def dof(self) -> int:
         return len(self.joints)
+
+
+TASK_ROWS = ("x", "y", "z")  # the names of the tool point's coordinates in `task.rows`
 
 
 def rod(mass: sp.Expr, length: sp.Expr, axis: int = 0) -> sp.Matrix:
