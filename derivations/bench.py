@@ -475,7 +475,7 @@ def bench_sizes(settings: Settings) -> list[Row]:
     return rows
 
 
-SPATIAL = {"elbow": 30, "scara": 30, "seven": 60}  # data/<name>.yaml: `results` within seconds
+SPATIAL = {"elbow": 30, "scara": 30, "seven": 60, "seven_pose": 60}  # data/<name>.yaml: `results` in s
 
 
 @benchmark("Spatial arms",

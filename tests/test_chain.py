@@ -87,6 +87,31 @@ def test_the_model_of_a_table_of_up_to_seven_joints_is_the_newton_euler_dynamics
                                   rng, 2)
 
 
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", range(4))
+def test_a_task_of_the_last_frames_angular_velocity_is_newton_eulers(seed, convention):
+    """Random arms of 3 to 6 joints whose task is a random set of rows of the tool point and
+    of the last frame's angular velocity: J q̈ + J̇q̇ of the exact model is the recursion's
+    tool acceleration and angular acceleration of the last link in those rows, J its joints'
+    axes (z_j × (p − P_j) and z_j), at three states."""
+    rng = random.Random(f"rows {seed} {convention}")
+    n = 3 + seed
+    arm = _random_chain(rng, n, convention, RIGHT_ANGLES, full=n <= 5)
+    rows = tuple(sorted(rng.sample(range(6), rng.randint(1, min(n, 6)))))
+    if min(rows) >= 3:
+        rows = (0, *rows[1:])
+    arm = dataclasses.replace(arm, rows=rows)
+    _agrees_with_newton_euler(arm, rng, 3)
+    m = chain.derive(arm)
+    assert m.J.rows == len(rows) and m.p.rows == sum(r < 3 for r in rows)
+    numeric = ne.NumericChain.of(arm)
+    f = sp.lambdify([m.q], m.J, "numpy")
+    for _ in range(3):
+        q = np.array([rng.uniform(-2, 2) for _ in range(n)])
+        assert np.allclose(np.array(f(q), dtype=float), ne.geometric_jacobian(numeric, q),
+                           atol=1e-12)
+
+
 RANDOM_ARMS = 200
 
 
@@ -357,10 +382,13 @@ def test_a_results_file_says_how_many_rows_its_task_has(tmp_path):
     (("  pdd: [1/2, 0, -1]", "  rows: [x, z]\n  pdd: [1/2, 0, -1]"), "task.pdd",
      "expected 2 components (x, z), one per task.rows"),
     (("  pdd: [1/2, 0, -1]", "  rows: [z, x]\n  pdd: [1/2, 0]"), "task.rows", "out of order"),
-    (("  pdd: [1/2, 0, -1]", "  rows: [x, wx]\n  pdd: [1/2, 0]"), "task.rows",
-     "expected coordinates of the tool point"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [x, vx]\n  pdd: [1/2, 0]"), "task.rows",
+     "expected rows of the task"),
     (("  pdd: [1/2, 0, -1]", "  rows: [y, y]\n  pdd: [1/2, 0]"), "task.rows",
-     "expected coordinates of the tool point"),
+     "expected rows of the task"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [wx, z]\n  pdd: [1/2, 0]"), "task.rows", "out of order"),
+    (("  pdd: [1/2, 0, -1]", "  rows: [wx, wy]\n  pdd: [1/2, 0]"), "task.rows",
+     "angular acceleration alone is not read yet"),
 ])
 def test_a_dh_table_with_a_mistake_is_named(tmp_path, edit, key, words):
     path = tmp_path / "arm.yaml"
@@ -400,6 +428,35 @@ def test_a_task_of_some_of_the_tool_points_coordinates_is_those_rows(tmp_path, r
     for s in d.solutions.values():
         qdd = np.array([float(e.xreplace(a.values)) for e in s.qdd])
         assert np.allclose(ne.tool_acceleration(numeric, q, qd, qdd), 0.5, atol=1e-12)
+
+
+def test_a_task_with_a_row_of_the_angular_velocity_is_checked_and_met(tmp_path):
+    """spatial_four with the task x, z and ω̇_x: its checks pass, every cost's q̈ gives the
+    recursion's tool point and last link those accelerations, and a J_ω row of the wrong
+    sign fails the finite differences of the numeric transforms' rotation."""
+    text = SPATIAL.read_text().replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n"
+                                       "  pdd: [1/2, -1, 1]")
+    path = tmp_path / "angular.yaml"
+    path.write_text(text)
+    a = load(path)
+    d = derivation(a)
+    assert d.model.J.shape == (3, 4) and d.model.p.shape == (2, 1)
+    values = {s: a.values.get(s, 1) for s in a.symbols.values()}
+    checks = run_chain_checks(a.robot, values, a.q, a.qd, a.pdd, d.solutions, model=d.model,
+                              random_cases=0)
+    assert all(c["passed"] for c in checks), [c["name"] for c in checks if not c["passed"]]
+    numeric = ne.NumericChain.of(a.robot, a.values)
+    q, qd = (np.array([float(x) for x in v]) for v in (a.q, a.qd))
+    for s in d.solutions.values():
+        qdd = np.array([float(e.xreplace(a.values)) for e in s.qdd])
+        assert np.allclose(ne.tool_acceleration(numeric, q, qd, qdd), [0.5, -1, 1], atol=1e-12)
+    J = d.model.J.copy()
+    J[2, :] = -J[2, :]
+    wrong = dataclasses.replace(d.model, J=J)
+    failed = {c["name"] for c in run_chain_checks(a.robot, values, a.q, a.qd, a.pdd,
+                                                   d.solutions, model=wrong, random_cases=0)
+              if not c["passed"]}
+    assert "jacobian_fd" in failed and "tool_position" not in failed
 
 
 def test_a_spatial_arm_is_solved_exactly_and_its_torques_are_newton_eulers():

@@ -162,6 +162,33 @@ def test_the_report_of_a_task_of_some_coordinates_names_them(tmp_path):
     assert not checked.problems, checked.problems[:3]
 
 
+def test_the_report_of_a_task_with_an_angular_row_says_what_j_holds(tmp_path):
+    """spatial_four with the task x, z and ω̇_x: the problem names the three rows and their
+    units, the model says that J holds ∂p/∂q and then J_ω's row, and every equation of both
+    editions is the computation."""
+    text = SPATIAL.read_text()
+    path = tmp_path / "spatial_four.yaml"
+    path.write_text(text.replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n  pdd: [1/2, -1, 1]"))
+    out = tmp_path / "out"
+    run = _cli("build", path, "--out", out, "--random-cases", "5", "--edition", "en,zh",
+               "--formats", "pdf")
+    assert run.returncode == 0, run.stderr
+    md = " ".join((out / "spatial_four.md").read_text().split())
+    assert "the $x$ and $z$ coordinates of its tool point (its $y$ is free) and the " \
+           "$\\dot{\\omega}_{x}$ component of the angular acceleration of frame 4, 3 rows in " \
+           "all, so it is redundant by 1" in md
+    assert "(its rows of $\\dot{\\omega}$ in $\\mathrm{rad/s^2}$)" in md
+    assert "holds the rows of $\\partial p / \\partial q$, then the rows $x$ of $J_{\\omega}$" in md
+    zh = (out / "spatial_four.zh.md").read_text()
+    assert "以及坐标系 4 角加速度的 $\\dot{\\omega}_{x}$ 分量，共 3 行" in zh
+    results = json.loads((out / "results.json").read_text())
+    assert results["robot"]["task"] == ["x", "z", "wx"]
+    assert len(results["model"]["general"]["p"]["entries"]) == 2
+    assert len(results["model"]["general"]["J"]["entries"]) == 3
+    checked = verify_report(out, results)
+    assert not checked.problems, checked.problems[:3]
+
+
 def test_a_motion_of_a_spatial_arm_is_refused_with_its_line(tmp_path):
     """A trajectory is simulated for planar arms only: one clear message naming the key and
     its line, exit 2, nothing written."""

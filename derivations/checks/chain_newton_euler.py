@@ -45,7 +45,7 @@ class NumericChain:
     inertia: np.ndarray    # (n, 3, 3) about the centre of mass, frame i
     gravity: np.ndarray    # (3,)
     tool: np.ndarray       # (3,) in frame n
-    rows: tuple = (0, 1, 2)  # the tool point's coordinates the task prescribes
+    rows: tuple = (0, 1, 2)  # what the task prescribes: x, y, z of the tool point, 3 4 5 ω's
 
     origins: list | None = None        # per joint, its (k, 6) x, y, z, roll, pitch, yaw: URDF
     axis: np.ndarray | None = None     # (n, 3) unit axes in the joints' frames
@@ -198,23 +198,31 @@ def velocity_torques(chain: NumericChain, q, qd) -> np.ndarray:
 def tool_position(chain: NumericChain, q) -> np.ndarray:
     """The tool point's coordinates the task prescribes (chain.rows)."""
     T = transforms(chain, np.asarray(q, float))[-1]
-    return (T[:3, :3] @ chain.tool + T[:3, 3])[list(chain.rows)]
+    return (T[:3, :3] @ chain.tool + T[:3, 3])[[r for r in chain.rows if r < 3]]
+
+
+def tool_rotation(chain: NumericChain, q) -> np.ndarray:
+    """⁰Rₙ, the last frame's rotation."""
+    return transforms(chain, np.asarray(q, float))[-1][:3, :3]
 
 
 def tool_acceleration(chain: NumericChain, q, qd, qdd) -> np.ndarray:
-    """p̈ = J q̈ + J̇ q̇ of the tool point from the forward pass (fixed base), in the rows the
-    task prescribes."""
-    return forward_pass(chain, *(np.asarray(x, float) for x in (q, qd, qdd)),
-                        np.zeros(3))[3][list(chain.rows)]
+    """p̈ = J q̈ + J̇ q̇ from the forward pass (fixed base): the tool point's acceleration and
+    the last link's angular acceleration, in the rows the task prescribes."""
+    links, _, _, a_tool = forward_pass(chain, *(np.asarray(x, float) for x in (q, qd, qdd)),
+                                       np.zeros(3))
+    return np.concatenate([a_tool, links[-1]["alpha"]])[list(chain.rows)]
 
 
 def geometric_jacobian(chain: NumericChain, q) -> np.ndarray:
-    """J of the tool point from the joints' axes (its rows the task prescribes, by n): z_j ×
-    (p − P_j) for a revolute joint, z_j for a prismatic one."""
+    """J from the joints' axes (its rows the task prescribes, by n): of the tool point, z_j ×
+    (p − P_j) for a revolute joint, z_j for a prismatic one; of the last frame's angular
+    velocity, z_j for a revolute joint, 0 for a prismatic one."""
     T = transforms(chain, np.asarray(q, float))
     z, P = _axes(chain, T)
     p = T[-1][:3, :3] @ chain.tool + T[-1][:3, 3]
-    return np.stack([np.cross(z[j], p - P[j]) if chain.revolute[j] else z[j]
+    return np.stack([np.concatenate([np.cross(z[j], p - P[j]), z[j]]) if chain.revolute[j]
+                     else np.concatenate([z[j], np.zeros(3)])
                      for j in range(chain.dof)], -1)[list(chain.rows)]
 
 

@@ -104,7 +104,8 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
     collector = Collector()
     model_checks = {
         "tool_position": lambda: compare(E["p"], each(ne.tool_position, Q), s.L),
-        "jacobian_fd": lambda: compare(E["J"], gradient(lambda x: ev(x, QD, "p")["p"], Q), s.L),
+        "jacobian_fd": lambda: compare(E["J"], _jacobian_fd(numeric, lambda x: ev(x, QD, "p")["p"],
+                                                            Q), s.L),
         "drift_fd": lambda: compare(E["Jdot_qd"], along(
             lambda t: _mv(ev(Q + t[:, None] * QD, QD, "J")["J"], QD), t_q), s.acceleration),
         "newton_euler_tau": lambda: compare(
@@ -136,6 +137,25 @@ def _assignment_checks(chain, values, q, qd, pdd, solutions, model, sampled_stat
         log(f"  checks  {time.perf_counter() - began:6.2f} s  the assignment's state and "
             f"{sampled_states} sampled states of its arm")
     return collector.results()
+
+
+def _jacobian_fd(numeric: ne.NumericChain, p, Q) -> np.ndarray:
+    """The task's J at each row of Q by central differences: of the model's p for the tool
+    point's rows; for those of the angular velocity, of the numeric transforms' last rotation
+    R, whose ∂R/∂q_k Rᵀ is the skew matrix of J_ω's column k."""
+    rows = numeric.rows
+    out = np.empty((len(Q), len(rows), Q.shape[1]))
+    position = [k for k, r in enumerate(rows) if r < 3]
+    if position:
+        out[:, position] = gradient(p, Q)
+    angular = [k for k, r in enumerate(rows) if r >= 3]
+    if angular:
+        def rotation(x):
+            return np.stack([ne.tool_rotation(numeric, xi) for xi in x])
+        W = np.einsum("nijk,nlj->nilk", gradient(rotation, Q), rotation(Q))  # ∂R/∂q_k Rᵀ
+        omega = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], 1)
+        out[:, angular] = omega[:, [rows[k] - 3 for k in angular]]
+    return out
 
 
 class Polynomials:

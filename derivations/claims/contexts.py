@@ -96,11 +96,14 @@ class Contexts:
                                              f"cannot read {text!r}: {exc.message}",
                                              "equations symbol = expression") from None
             givens.append((name, rhs, text))
-        n, m = self.case.n, self.case.derivation.model.p.rows  # joints, task rows
+        n, m = self.case.n, self.case.derivation.model.p.rows  # joints, the tool point's rows
         display = dict(DISPLAY)
         display.update({s.name: s.written for s in spec.symbols})
         ctx = FormulaContext(spec.key, shapes, assume, givens, display=display)
         if "p" in shapes and "q" in shapes:
+            if self.case.derivation.model.J.rows != m:
+                raise Unparsed("the task has rows of the angular velocity besides the tool "
+                               "point's: J is not ∂p/∂q")
             ctx.kinematic = True
             for name, shape in (("q", (n, 1)), ("qdot", (n, 1)), ("qddot", (n, 1)),
                                 ("p", (m, 1)), ("pdot", (m, 1)), ("pddot", (m, 1)), ("J", (m, n))):

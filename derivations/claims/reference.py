@@ -92,11 +92,12 @@ class Reference:
         """The shape of a quantity, without its value."""
         if (quantity, cost) in self._values:
             return self._values[(quantity, cost)][0].shape
-        n, m = self.derivation.model.dof, self.derivation.model.p.rows  # joints, task rows
+        model = self.derivation.model
+        n, m = model.dof, model.J.rows  # joints, task rows (p: the tool point's among them)
         base = quantity.removesuffix("_general")
         return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1),
                 "M": (n, n), "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n),
-                "p": (m, 1), "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[base]
+                "p": (model.p.rows, 1), "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[base]
 
     def numbers(self, quantity: str, cost: str | None) -> np.ndarray:
         """A quantity at the assignment's parameter values, in floating point, flat."""

@@ -24,6 +24,7 @@ from ..paths import TEMPLATES
 from ..report.markup import text
 from ..report.render import render
 from ..spec.assignment import load
+from ..spec.chain import POSITION_ROWS, Chain
 from ..spec.claims import (DEFAULT_TOLERANCE, ID_PATTERN, ClaimsFile, Context, ContextSymbol,
                            DefinitionClaim, FormulaClaim, Statement, ValueClaim)
 from ..spec.document import read_bounded, read_yaml
@@ -43,10 +44,11 @@ _BLANK = re.compile(r"^\s*(?:[-*]\s+)?`?([A-Za-z_][A-Za-z0-9_]*(?:/[A-Za-z0-9_.*
                     r"(?:=|:)\s?(.*)$")
 
 
-def _shape(quantity: str, n: int, m: int) -> tuple[int, int]:
-    """The shape of a quantity of an arm of n joints and a task of m rows."""
+def _shape(quantity: str, n: int, m: int, k: int) -> tuple[int, int]:
+    """The shape of a quantity of an arm of n joints and a task of m rows, k of them the tool
+    point's (the others a spatial arm's angular rows)."""
     return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1), "M": (n, n),
-            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n), "p": (m, 1),
+            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n), "p": (k, 1),
             "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[quantity.removesuffix("_general")]
 
 
@@ -54,6 +56,9 @@ def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str)
     """What the sheet's templates show: the problem's title, the items with their shapes and
     units, by section (the model, then each cost)."""
     n = assignment.robot.dof
+    # the task's rows of the tip (planar) or of the tool point (the others: angular rows)
+    tip = sum(r < POSITION_ROWS for r in assignment.robot.rows) \
+        if isinstance(assignment.robot, Chain) else 2
     costs = {c.id: c for c in assignment.costs}
     letters = cost_letters([c.id for c in assignment.costs])
     sections: list[dict[str, Any]] = []
@@ -69,7 +74,7 @@ def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str)
         return s
 
     for item in key.items:
-        rows, cols = _shape(item.quantity, n, len(assignment.pdd)) if item.kind == "value" else (None, None)
+        rows, cols = _shape(item.quantity, n, len(assignment.pdd), tip) if item.kind == "value" else (None, None)
         unit = QUANTITY_UNITS.get(item.quantity or "")
         section(item.cost)["entries"].append({
             "name": item.name, "kind": item.kind, "quantity": item.quantity, "rows": rows,

@@ -316,7 +316,7 @@ def _arm(robot: dict[str, Any]) -> dict[str, Any]:
     variable q_i added to θ_i or d_i by the joint's type)."""
     if "joints" not in robot:
         return {"spatial": False, "convention": None, "chain": [], "prismatic": [],
-                "task_axes": ["x", "y"], "task_free": []}
+                "task_axes": ["x", "y"], "task_free": [], "task_angular": []}
     rows = []
     for i, j in enumerate(robot["joints"], start=1):
         variable = "theta" if j["type"] == "revolute" else "d"
@@ -336,9 +336,11 @@ def _arm(robot: dict[str, Any]) -> dict[str, Any]:
     return {"spatial": True, "convention": robot["dh"], "chain": rows,
             "tool_row": _row(robot["tool"]),
             "prismatic": [r["i"] for r in rows if not r["revolute"]],
-            # the tool point's coordinates the task prescribes, and those it leaves free
-            "task_axes": robot["task"],
-            "task_free": [a for a in ("x", "y", "z") if a not in robot["task"]]}
+            # the tool point's coordinates the task prescribes, those it leaves free, and the
+            # axes of the last frame's angular acceleration it prescribes (wx: x)
+            "task_axes": [a for a in robot["task"] if a in ("x", "y", "z")],
+            "task_free": [a for a in ("x", "y", "z") if a not in robot["task"]],
+            "task_angular": [a[1:] for a in robot["task"] if a.startswith("w")]}
 
 
 def _row(entries: list[dict]) -> str:

@@ -111,7 +111,7 @@ def arm_job(problem: dict[str, Any], folder: Path, edition: str = "en") -> Job:
     gravity = [e["value"] for e in problem["robot"]["gravity"]]
     if geometry and "path" in geometry and None not in pdd:  # a spatial arm: its four views
         axes = problem["robot"]["task"]  # the coordinates p̈ prescribes; the others drawn as 0
-        pdd = [pdd[axes.index(a)] if a in axes else 0.0 for a in ("x", "y", "z")]
+        pdd = [pdd[axes.index(a)] if a in axes else 0.0 for a in ("x", "y", "z")]  # no ω̇
         legend = {"joint": words["joint"], "com": words["centre_of_mass"],
                   "end_effector": words["end_effector"]}
         legend["views"] = {view: words[f"view_{view}"] for view in ("front", "side", "top", "iso")}

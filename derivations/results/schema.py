@@ -30,7 +30,7 @@ ENTRY = {"type": "object", "required": ["latex", "srepr", "value"],
                         "exact_displayed": {"type": "boolean"}}}
 VECTOR = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": MAX_DOF}
 TWO = {"type": "array", "items": ENTRY, "minItems": 2, "maxItems": 2}
-TASK = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": 3}  # the plane, or space
+TASK = {"type": "array", "items": ENTRY, "minItems": 1, "maxItems": 6}  # the plane, or space
 THREE = {"type": "array", "items": ENTRY, "minItems": 3, "maxItems": 3}
 MATRIX = {"type": "object", "required": ["latex", "shape", "entries"],
           "properties": {"latex": FORMULA,
@@ -141,8 +141,9 @@ SCHEMA: dict[str, Any] = {
                             "gravity": THREE,
                             "dh": {"enum": ["standard", "modified", "urdf"]},
                             "tool": THREE,
-                            "task": {"type": "array", "items": {"enum": ["x", "y", "z"]},
-                                     "minItems": 1, "maxItems": 3, "uniqueItems": True},
+                            "task": {"type": "array",
+                                     "items": {"enum": ["x", "y", "z", "wx", "wy", "wz"]},
+                                     "minItems": 1, "maxItems": 6, "uniqueItems": True},
                             "joints": {"type": "array", "minItems": 1, "maxItems": MAX_DOF,
                                        "items": {"type": "object",
                                                  "required": ["type", "a", "alpha", "d",

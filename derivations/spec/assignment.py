@@ -290,22 +290,26 @@ def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, ax
 
 
 def _task_rows(r: _Reader, top: dict) -> tuple[int, ...]:
-    """The tool point's coordinates a spatial arm's task prescribes (`task.rows`: x, y, z by
-    default), as indices of chain.TASK_ROWS."""
+    """What a spatial arm's task prescribes (`task.rows`): the tool point's coordinates x, y, z
+    (all three by default) and the components wx, wy, wz of its frame's angular acceleration,
+    as indices of chain.TASK_ROWS."""
     task = top.get("task")
     if not isinstance(task, dict) or "rows" not in task:
         return (0, 1, 2)
     names = task["rows"]
-    accepted = ("a list of distinct coordinates of the tool point, in order, from "
-                + ", ".join(chain.TASK_ROWS) + " ([x, z], [x, y, z])")
+    accepted = ("a list of distinct rows, in order, from " + ", ".join(chain.TASK_ROWS)
+                + ": the tool point's coordinates, then the angular acceleration's components "
+                  "of its frame, at least one coordinate ([x, z], [x, y, z, wx, wy, wz])")
     if not isinstance(names, list) or not names or len(set(map(str, names))) != len(names) \
             or any(name not in chain.TASK_ROWS for name in names):
-        raise r.fail("task.rows", f"expected coordinates of the tool point, got {names!r}",
+        raise r.fail("task.rows", f"expected rows of the task, got {names!r}",
                      accepted=accepted)
     indices = tuple(chain.TASK_ROWS.index(name) for name in names)
     if list(indices) != sorted(indices):
-        raise r.fail("task.rows", f"the coordinates {names!r} are out of order",
-                     accepted=accepted)
+        raise r.fail("task.rows", f"the rows {names!r} are out of order", accepted=accepted)
+    if min(indices) >= chain.POSITION_ROWS:
+        raise r.fail("task.rows", "a task of the frame's angular acceleration alone is not "
+                     "read yet", accepted=accepted)
     return indices
 
 

@@ -53,14 +53,17 @@ class Chain:
     joints: tuple[Joint, ...]
     gravity: tuple[sp.Expr, sp.Expr, sp.Expr]  # the gravitational acceleration, base frame
     tool: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.Integer(0),) * 3  # in frame n
-    rows: tuple[int, ...] = (0, 1, 2)  # the tool point's coordinates the task prescribes
+    rows: tuple[int, ...] = (0, 1, 2)  # what the task prescribes: indices of TASK_ROWS
 
     @property
     def dof(self) -> int:
         return len(self.joints)
 
 
-TASK_ROWS = ("x", "y", "z")  # the names of the tool point's coordinates in `task.rows`
+# The rows a task may prescribe (`task.rows`): the tool point's coordinates, then the
+# components of the last frame's angular velocity ω = J_ω q̇ (the task's ω̇, in the base frame).
+TASK_ROWS = ("x", "y", "z", "wx", "wy", "wz")
+POSITION_ROWS = 3  # TASK_ROWS[:3] are the tool point's
 
 
 def rod(mass: sp.Expr, length: sp.Expr, axis: int = 0) -> sp.Matrix:

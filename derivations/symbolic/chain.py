@@ -3,7 +3,8 @@
 Derived by the Jacobians of the links (Spong, Hutchinson & Vidyasagar, ch. 7), not by
 Newton–Euler, so that the numeric Newton–Euler of `checks.chain_newton_euler` checks it:
 
-    p = the tool point of frame n (the rows the task prescribes),  J = ∂p/∂q,  J̇q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k
+    p = the tool point of frame n (the rows the task prescribes),  J = ∂p/∂q,
+    and below it the rows of J_ω = [ε_1 z_1 … ε_n z_n] the task prescribes (ω̇ = J_ω q̈ + J̇_ω q̇),  J̇q̇ = Σ_k ∂(J q̇)/∂q_k q̇_k
     c_i = o_i + R_i r_i (link i's centre of mass),  J_v,i = ∂c_i/∂q,
     J_ω,i = [ε_1 z_1 … ε_i z_i 0 …] (z_j joint j's axis, ε_j = 1 revolute, 0 prismatic)
     M = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ R_i I_i R_iᵀ J_ω,i
@@ -25,7 +26,7 @@ from functools import reduce
 
 import sympy as sp
 
-from ..spec.chain import Chain, Joint
+from ..spec.chain import POSITION_ROWS, Chain, Joint
 from . import canonical
 from .model import Model, joint_symbols
 
@@ -311,12 +312,15 @@ def derive(chain: Chain) -> Model:
         for b in range(a):
             M[a][b] = M[b][a]
     dM = [[[A.diff(M[a][b], i) for b in range(n)] for a in range(n)] for i in range(n)]
-    tool = [_point(A, T[n], [R(x) for x in chain.tool])[r] for r in chain.rows]
-    J = jacobian(tool)
+    point = _point(A, T[n], [R(x) for x in chain.tool])
+    tool = [point[r] for r in chain.rows if r < POSITION_ROWS]
+    # below ∂p/∂q, the rows of J_ω (ω = J_ω q̇, frame n's angular velocity) the task names
+    J = jacobian(tool) + [[axes[j][r - POSITION_ROWS] if A.revolute[j] else zero
+                           for j in range(n)] for r in chain.rows if r >= POSITION_ROWS]
     ex = A.expr
     # J̇q̇ = Σ_k Σ_j ∂J_rj/∂q_k q̇_j q̇_k, and C_kj = Σ_i Γ_kji q̇_i (Christoffel symbols)
     Jdot_qd = [sum((A.diff(J[r][j], kk) * A.qd[j] * A.qd[kk] for j in range(n)
-                    for kk in range(n)), zero) for r in range(len(tool))]
+                    for kk in range(n)), zero) for r in range(len(J))]
     C = [[sum(((dM[i][a][b] + dM[b][a][i] - dM[a][i][b]) * A.qd[i] for i in range(n)), zero)
           * sp.QQ(1, 2) for b in range(n)] for a in range(n)]
     column = lambda xs: sp.Matrix([ex(x) for x in xs])  # noqa: E731
