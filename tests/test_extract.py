@@ -99,6 +99,30 @@ WRITEUP_VALUES = {("p", None), ("J", None), ("M", None), ("g", None), ("cost", "
                     for q in ("qdd", "lambda", "tau"))}
 
 
+def test_the_methods_formulas_without_a_lagrangian_are_judged_at_the_methods(tmp_path):
+    """A write-up that states q̈ = W⁻¹Jᵀλ and λ = (JW⁻¹Jᵀ)⁻¹p̈ without writing a Lagrangian:
+    both hold at the stationary point of the method's ½q̈ᵀWq̈ + λᵀ(p̈ − Jq̈), whose λ is the
+    answer key's; the other sign and a missing inverse do not."""
+    from derivations.claims import judge_json
+    from derivations.spec.assignment import load
+    from derivations.symbolic.derivation import derivation
+    write_up = tmp_path / "steps.md"
+    write_up.write_text("# Method\n\n"
+                        "$$\\ddot q = W^{-1} J^T \\lambda$$\n\n"
+                        "$$\\lambda = (J W^{-1} J^T)^{-1} \\ddot p$$\n\n"
+                        "$$\\ddot q = -W^{-1} J^T \\lambda$$\n\n"
+                        "$$\\ddot q = W J^T \\lambda$$\n")
+    out = tmp_path / "steps.yaml"
+    data = yaml.safe_load(extract(write_up, FOUR, out))
+    formulas = [c for c in data["claims"] if c.get("kind") == "formula"]
+    assert [(c["lhs"], c["rhs"]) for c in formulas] == [
+        ("\\ddot q", "W^{-1} J^T \\lambda"), ("\\lambda", "(J W^{-1} J^T)^{-1} \\ddot p"),
+        ("\\ddot q", "-W^{-1} J^T \\lambda"), ("\\ddot q", "W J^T \\lambda")]
+    verdicts = [v["verdict"] for v in judge_json(out, derivation(load(FOUR)))
+                if v["id"].startswith("method.")]
+    assert verdicts == ["correct", "correct", "wrong", "wrong"]
+
+
 def test_a_students_markdown_write_up(tmp_path):
     """Subscripted names (\\tau_A, \\lambda_D), inline tuples, two equations on a line, values
     to five figures, units: at least 15 of its 17 values found, and the method's formulas."""

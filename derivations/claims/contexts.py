@@ -40,6 +40,9 @@ class FormulaContext:
     torque_law: tuple[str, str, str] | None = None   # (inertia, coriolis, gravity) names
     definitions: list[Definition] = field(default_factory=list)
     display: dict[str, str] = field(default_factory=dict)  # canonical name -> as written
+    # the method's Lagrangian ½ q̈ᵀWq̈ + λᵀ(p̈ − Jq̈), where the context is the weighted
+    # method's (METHOD_SHAPES) and the submission defines no Lagrangian of its own
+    method_lagrangian: MatrixNode | None = None
 
     def show(self, names) -> str:
         return ", ".join(sorted(self.display.get(n, n) for n in names))
@@ -53,6 +56,21 @@ class FormulaContext:
     def defined(self, name: str, claim: Claim) -> MatrixNode | None:
         before = [d for d in self.definitions if d.name == name and d.claim.index < claim.index]
         return before[-1].node if before else None
+
+
+# The Lagrangian of the method the report and the answer key use: its λ is the multiplier the
+# key's λ values are (so that a formula in λ is judged in the key's convention).
+METHOD_LAGRANGIAN = r"\frac{1}{2} \ddot{q}^{\top} W \ddot{q} + \lambda^{\top} (\ddot{p} - J \ddot{q})"
+
+
+def _is_weighted_method(shapes: dict) -> bool:
+    """Whether a context has the symbols of the method on q̈ with a weight W (and none of the
+    torque costs' H, M, G): W n×n, J m×n, q̈ n×1, p̈ and λ m×1."""
+    n = shapes.get("qddot", (0, 0))[0]
+    m = shapes.get("lambda", (0, 0))[0]
+    return (n > 0 and m > 0 and shapes.get("qddot") == (n, 1) and shapes.get("W") == (n, n)
+            and shapes.get("J") == (m, n) and shapes.get("pddot") == (m, 1)
+            and shapes.get("lambda") == (m, 1) and not {"H", "M", "G", "tau"} & set(shapes))
 
 
 def is_definition(lhs: MatrixNode, rhs: MatrixNode) -> bool:
@@ -110,6 +128,8 @@ class Contexts:
                 if shapes.setdefault(name, shape) != shape:
                     raise Unparsed(f"the context's {name} is {shapes[name]}, but the assignment's "
                                    f"arm gives {shape}")
+        if _is_weighted_method(shapes):
+            ctx.method_lagrangian = parse_matrix_formula(METHOD_LAGRANGIAN, shapes)
         inertia = next((m for m in ("M", "H") if shapes.get(m) == (n, n)), None)
         gravity = next((m for m in ("g", "G") if shapes.get(m) == (n, 1)), None)
         if (shapes.get("tau") == (n, 1) and inertia and gravity and shapes.get("C") == (n, n)

@@ -77,16 +77,21 @@ def _verify(claim: FormulaClaim, case: Case, ctx: FormulaContext, lhs: MatrixNod
     if holds(lhs, rhs, envs):
         return "identity", None, envs
     lagrangian = ctx.lagrangian(claim) if "lambda" in ctx.shapes else None
-    if lagrangian is None:
+    if lagrangian is not None:
+        node, name = lagrangian.node, lagrangian.name
+        at = Message("formula.at_stationary_point", lagrangian=lagrangian.claim.lhs,
+                     id=lagrangian.claim.id)
+    elif ctx.method_lagrangian is not None:  # the submission defines none: the method's
+        node, name = ctx.method_lagrangian, None
+        at = Message("formula.at_method_stationary_point")
+    else:
         return None, None, envs
-    optimum = [_stationary(env, lagrangian.node, ctx) for env in envs]
+    optimum = [_stationary(env, node, ctx) for env in envs]
     if any(e is None for e in optimum):
         return None, None, envs
-    envs = [contexts.complete({k: v for k, v in e.items() if k != lagrangian.name}, ctx, claim,
+    envs = [contexts.complete({k: v for k, v in e.items() if k != name}, ctx, claim,
                               [lhs, rhs])
             for e in optimum]
-    at = Message("formula.at_stationary_point", lagrangian=lagrangian.claim.lhs,
-                 id=lagrangian.claim.id)
     return ("optimum" if holds(lhs, rhs, envs) else None), at, envs
 
 

@@ -274,8 +274,9 @@ def load(path: str | Path) -> Assignment:
 
 
 def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, axes: str,
-                    task_keys=frozenset({"pdd"})):
-    """q, q̇ (numbers, n each; q̇ = 0 when absent) and the task's p̈ (`rows` components)."""
+                    task_keys: set | None = None):
+    """q, q̇ (numbers, n each; q̇ = 0 when absent) and the task's p̈ (`rows` components);
+    `task_keys`, a spatial arm's (chain.TASK_KEYS), where not the planar task's."""
     state = r.mapping(top["state"], "state", {"q", "qd"}, {"q"})
     q = r.vector(state["q"], "state.q", n, variables)
     qd = r.vector(state["qd"], "state.qd", n, "joint velocities") if "qd" in state else (
@@ -285,7 +286,8 @@ def _state_and_task(r: _Reader, top: dict, n: int, variables: str, rows: int, ax
             if v.free_symbols:
                 raise r.fail(f"{key}[{i}]", "the state must be numbers, not parameters",
                              accepted="exact numbers such as -pi/4, 0.5 or 1/2")
-    task = r.mapping(top["task"], "task", set(task_keys), {"pdd"})
+    task = (r.mapping(top["task"], "task", {"pdd"}, {"pdd"}) if task_keys is None
+            else r.mapping(top["task"], "task", task_keys, {"pdd"}))
     return q, qd, r.vector(task["pdd"], "task.pdd", rows, f"components {axes}")
 
 
@@ -324,7 +326,7 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
     axes = "(" + ", ".join(chain.TASK_ROWS[k] for k in rows) + ")"
     q, qd, pdd = _state_and_task(r, top, n, "joint variables (one per joint)", len(rows),
                                  axes + (", one per task.rows" if rows != (0, 1, 2) else ""),
-                                 task_keys={"pdd", "rows"})
+                                 task_keys=chain.TASK_KEYS)
     if n < len(rows):
         raise r.fail("robot.joints", f"{n} joints cannot give the tool point every "
                      f"acceleration of its coordinates {axes}",

@@ -64,6 +64,7 @@ class Chain:
 # components of the last frame's angular velocity ω = J_ω q̇ (the task's ω̇, in the base frame).
 TASK_ROWS = ("x", "y", "z", "wx", "wy", "wz")
 POSITION_ROWS = 3  # TASK_ROWS[:3] are the tool point's
+TASK_KEYS = {"pdd", "rows"}  # a spatial arm's `task:`
 
 
 def rod(mass: sp.Expr, length: sp.Expr, axis: int = 0) -> sp.Matrix:

@@ -117,6 +117,9 @@ messages:
     for_random: " for random {names}"
     at_stationary_point: " at the stationary point of the submission's own Lagrangian
       ${lagrangian}$ (`{id}`), ∂/∂q̈ = 0 and ∂/∂λ = 0 solved numerically for each draw"
+    at_method_stationary_point: " at the stationary point of the method's Lagrangian
+      $\\tfrac{{1}}{{2}}\\ddot{{q}}^{{\\top}} W \\ddot{{q}} + \\lambda^{{\\top}}(\\ddot{{p}} - J\\ddot{{q}})$ (the
+      submission defines none; its λ is the answer key's), solved for each draw"
     sides_have_shapes: "the sides have shapes {left} and {right}"
     cannot_be_equal: "the two sides cannot be equal"
     shapes_do_not_fit: "the shapes do not fit: {error}"

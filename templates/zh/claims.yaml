@@ -109,6 +109,9 @@ messages:
     for_random: "在 {names} 随机取值时"
     at_stationary_point: >-
       在原稿自己的拉格朗日函数 ${lagrangian}$（`{id}`）的驻点处（每次取值都数值求解 ∂/∂q̈ = 0 与 ∂/∂λ = 0）
+    at_method_stationary_point: >-
+      在本方法的拉格朗日函数 $\tfrac{{1}}{{2}}\ddot{{q}}^{{\top}} W \ddot{{q}} + \lambda^{{\top}}(\ddot{{p}} - J\ddot{{q}})$
+      的驻点处（原稿没有给出自己的拉格朗日函数；其 λ 即答案的 λ；每次取值都求解驻点）
     sides_have_shapes: "两边的形状分别是 {left} 和 {right}"
     cannot_be_equal: "两边不可能相等"
     shapes_do_not_fit: "矩阵形状不匹配：{error}"
