@@ -143,7 +143,8 @@ def test_the_html_runs_no_script_in_a_browser(injected):
         page.goto((out / "evil.html").resolve().as_uri(), wait_until="load")
         for selector in ("details", "svg", "img", "b", "i"):
             for element in page.query_selector_all(selector):
-                element.hover(force=True, timeout=1000) if element.is_visible() else None
+                # a guard against a hang, not a speed budget: a busy machine is slow to hover
+                element.hover(force=True, timeout=HANG * 1000) if element.is_visible() else None
         page.wait_for_timeout(300)
         pwned = page.evaluate("document.body.getAttribute('data-pwned')")
         context.close()
