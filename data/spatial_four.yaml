@@ -22,6 +22,11 @@ state:
   qd: [1/2, -1, 1/4, 1]
 task:
   pdd: [1/2, 0, -1]
+# A whole motion: the tool point goes on 15 cm along the line it already moves on, in 2 s.
+trajectory:
+  path: {kind: line, length: 0.15}
+  duration: 2
+  dt: 0.01
 editions:
   zh:
     title: 带移动关节的四关节空间机械臂

@@ -1,6 +1,6 @@
 """The report of a spatial arm: its pose's geometry against the numeric transforms, its figure
 of four views, its problem and model in both editions, every published equation checked
-against results.json, and the motion, which such an arm does not have yet."""
+against results.json."""
 import json
 import subprocess
 import sys
@@ -187,20 +187,6 @@ def test_the_report_of_a_task_with_an_angular_row_says_what_j_holds(tmp_path):
     assert len(results["model"]["general"]["J"]["entries"]) == 3
     checked = verify_report(out, results)
     assert not checked.problems, checked.problems[:3]
-
-
-def test_a_motion_of_a_spatial_arm_is_refused_with_its_line(tmp_path):
-    """A trajectory is simulated for planar arms only: one clear message naming the key and
-    its line, exit 2, nothing written."""
-    text = SPATIAL.read_text() + "trajectory:\n  duration: 1\n"
-    path = tmp_path / "moving.yaml"
-    path.write_text(text)
-    line = text.splitlines().index("trajectory:") + 1
-    run = _cli("results", path, "--out", tmp_path / "out")
-    assert run.returncode == 2
-    assert f"{path}:{line}: trajectory" in run.stderr
-    assert "a motion is not yet simulated for a spatial arm" in run.stderr
-    assert not (tmp_path / "out").exists()
 
 
 @given(st.integers(-10**6, 10**6), st.integers(1, 10**5))

@@ -59,6 +59,11 @@ def joint_positions(arm: Arm, q: np.ndarray) -> np.ndarray:
     return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)
 
 
+def tip(arm: Arm, q: np.ndarray) -> np.ndarray:
+    """The tip, shape (N, 2)."""
+    return joint_positions(arm, q)[..., -1, :]
+
+
 def jacobian(arm: Arm, q: np.ndarray) -> np.ndarray:
     """J, shape (N, 2, n): column r is ẑ × (p − o_r) for joint r at o_r."""
     o = joint_positions(arm, q)

@@ -48,7 +48,9 @@ class NumericModel:
         if extra:
             raise MissingValues(extra)
         self._scalar = sp.lambdify(state, scalar, modules="math", cse=True)
-        self._cuts = np.cumsum([0, 2, 2 * n, 2, n * n, n])
+        k, m = model.p.rows, model.J.rows  # the tip's (tool point's) rows, the task's
+        self._rows = (k, m)
+        self._cuts = np.cumsum([0, k, m * n, m, n * n, n])
         blocks = [getattr(model, name).subs(values) for name in FIELDS]
         self._shapes = {name: m.shape for name, m in zip(FIELDS, blocks)}
         self._sizes = [len(m) for m in blocks]
@@ -59,12 +61,12 @@ class NumericModel:
         """(p, J, J̇q̇, M, h = C q̇ + g) at one state, as float arrays."""
         v = np.array(self._scalar(*q, *qd), dtype=float)
         c, n = self._cuts, self.dof
-        return (v[c[0]:c[1]], v[c[1]:c[2]].reshape(2, n), v[c[2]:c[3]],
+        return (v[c[0]:c[1]], v[c[1]:c[2]].reshape(self._rows[1], n), v[c[2]:c[3]],
                 v[c[3]:c[4]].reshape(n, n), v[c[4]:c[5]])
 
     def evaluate(self, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
-        """p (N, 2), J (N, 2, n), J̇q̇ (N, 2), M (N, n, n), C (N, n, n), g (N, n) for the batch
-        q, q̇ of shape (N, n)."""
+        """p (N, k), J (N, m, n), J̇q̇ (N, m), M (N, n, n), C (N, n, n), g (N, n) for the batch
+        q, q̇ of shape (N, n) (k, m: 2 in the plane; a spatial arm's task rows)."""
         q = np.atleast_2d(np.asarray(q, float))
         qd = np.broadcast_to(np.asarray(qd, float), q.shape)
         N = q.shape[0]

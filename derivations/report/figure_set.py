@@ -156,7 +156,7 @@ def motion_jobs(data: dict[str, Any], folder: Path, edition: str = "en",
                              "floor": min(s["position_error_floor"] for s in series.values())}),
         "motion_poses": Job("arm_strip", ({c: s["poses"] for c, s in series.items()},
                                           data["path"]), file(MOTION["motion_poses"]),
-                            dict(fonts)),
+                            {"axes": tuple(data.get("axes", ("x", "y"))), **fonts}),
     }
 
 

@@ -200,14 +200,16 @@ def tracking_error_figure(series: Mapping[str, tuple[Sequence[float], Sequence[f
 
 
 def arm_strip_figure(strips: Mapping[str, Sequence], path_xy: Sequence, path: Path, *,
-                     title: str | None = None) -> Path:
+                     title: str | None = None, axes: Sequence[str] = ("x", "y")) -> Path:
     """A few poses of the arm overlaid along the end-effector path, one panel per cost.
 
     strips maps a cost to poses (K, n+1, 2): joint positions base first, tip last, in time order
-    (drawn from light to dark); path_xy (P, 2) is the commanded path. Returns path.
+    (drawn from light to dark); path_xy (P, 2) is the commanded path; `axes`, the names of
+    the plane's two coordinates (a spatial arm's poses projected on it). Returns path.
     """
     if not strips:
         raise ValueError("strips: expected at least one cost (name -> poses), got none")
+    names = tuple(axes)
     poses = {}
     for cost, arr in strips.items():
         a = np.asarray(arr, dtype=float)
@@ -234,8 +236,8 @@ def arm_strip_figure(strips: Mapping[str, Sequence], path_xy: Sequence, path: Pa
     height = rows * (box_h + 0.4) + 0.45 + (0.3 if title else 0)
     with matplotlib.rc_context(_RC):
         fig = Figure(figsize=(_WIDTH_IN, height), layout="constrained")
-        axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
-        for idx, ax in enumerate(axes.flat):
+        grid = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
+        for idx, ax in enumerate(grid.flat):
             if idx >= k:
                 ax.set_visible(False)
                 continue
@@ -254,10 +256,10 @@ def arm_strip_figure(strips: Mapping[str, Sequence], path_xy: Sequence, path: Pa
             ax.set_ylim(lo[1], hi[1])
             ax.set_title(_math_text(cost), loc="left", fontsize=9, pad=2)
             _tidy(ax)
-        for ax in axes[-1]:
-            ax.set_xlabel("x (m)")
-        for ax in axes[:, 0]:
-            ax.set_ylabel("y (m)")
+        for ax in grid[-1]:
+            ax.set_xlabel(f"{names[0]} (m)")
+        for ax in grid[:, 0]:
+            ax.set_ylabel(f"{names[1]} (m)")
         if title:
             fig.suptitle(_math_text(title), fontsize=10)
         return _save(fig, path)

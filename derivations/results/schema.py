@@ -223,6 +223,9 @@ SERIES_SCHEMA: dict[str, Any] = {
     "type": "object", "required": ["series", "path", "duration"],
     "properties": {
         "duration": NUMBER,
+        # the plane the poses are drawn in: x, y, or a spatial arm's two task coordinates
+        "axes": {"type": "array", "minItems": 2, "maxItems": 2,
+                 "items": {"enum": ["x", "y", "z"]}},
         "path": {"type": "array", "maxItems": MAX_ITEMS,
                  "items": {"type": "array", "minItems": 2, "maxItems": 2, "items": NUMBER}},
         "series": {"type": "object", "maxProperties": 50, "additionalProperties": {

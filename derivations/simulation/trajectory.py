@@ -19,11 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..numerics import geometry, kkt
+from ..numerics import geometry, kkt, spatial
 from ..numerics.kkt import NumericCost, numeric_cost
 from ..numerics.model import MissingValues, NumericModel, number
 from ..paths import DATA
 from ..spec.assignment import Assignment, Robot, load
+from ..spec.chain import TASK_ROWS, Chain
 from ..spec.trajectory import Line, Trajectory, read_trajectory, start_point
 from ..symbolic.model import Model, derive
 from .summary import GROWTH_FACTOR, VERDICT_RULE, summary
@@ -34,14 +35,23 @@ __all__ = ["Plant", "Stop", "Motion", "simulate", "simulate_all", "arm_poses", "
 
 @dataclass(frozen=True)
 class Plant:
-    """What is simulated, in numbers: the lambdified model and the arm's geometry."""
+    """What is simulated, in numbers: the lambdified model and the arm's geometry (a planar
+    arm's, numerics.geometry; a spatial one's, numerics.spatial)."""
     model: NumericModel
-    arm: geometry.Arm
+    arm: geometry.Arm | spatial.ChainArm
 
     @classmethod
-    def of(cls, model: Model, robot: Robot, values: Mapping) -> Plant:
-        """MissingValues if a parameter of the arm has no value."""
+    def of(cls, model: Model, robot: Robot | Chain, values: Mapping, q0=None) -> Plant:
+        """MissingValues if a parameter of the arm has no value; q0, a spatial arm's pose,
+        where its reach is measured (a prismatic joint's extension in it)."""
+        if isinstance(robot, Chain):
+            return cls(NumericModel(model, values), spatial.arm(robot, values, q0))
         return cls(NumericModel(model, values), geometry.arm(robot, values))
+
+    @property
+    def kinematics(self):
+        """The functions of the arm's geometry: numerics.geometry or numerics.spatial."""
+        return spatial if isinstance(self.arm, spatial.ChainArm) else geometry
 
     @property
     def dof(self) -> int:
@@ -53,7 +63,10 @@ class Plant:
 
 
 def sigma_min(J: np.ndarray) -> np.ndarray:
-    """Smallest singular value of a 2×n J (or a batch): √ of the smaller eigenvalue of JJᵀ."""
+    """Smallest singular value of an m×n J (or a batch): for m = 2, √ of the smaller eigenvalue
+    of JJᵀ in closed form; else LAPACK's."""
+    if J.shape[-2] != 2:
+        return np.linalg.svd(J, compute_uv=False)[..., -1]
     JJ = J @ np.swapaxes(J, -1, -2)
     a, b, c = JJ[..., 0, 0], JJ[..., 0, 1], JJ[..., 1, 1]
     lam = (a + c) / 2 - np.sqrt(((a - c) / 2) ** 2 + b**2)
@@ -212,7 +225,8 @@ def _sample(plant: Plant, trajectory: Trajectory, cost: NumericCost, t, y, stop,
     M, J, Jdqd = ev["M"], ev["J"], ev["Jdot_qd"]
     h = np.einsum("nij,nj->ni", ev["C"], qd) + ev["g"]
     p_d, v_d, a_d = trajectory.reference(t)
-    p_d, v_d, a_d = (np.broadcast_to(x, (N, 2)) for x in (p_d, v_d, a_d))
+    k = np.shape(p_d)[-1]  # the path's coordinates: the task's
+    p_d, v_d, a_d = (np.broadcast_to(x, (N, k)) for x in (p_d, v_d, a_d))
     if trajectory.feedback is not None:
         fb = trajectory.feedback
         a_cmd = a_d + fb.kd * (v_d - np.einsum("nij,nj->ni", J, qd)) + fb.kp * (p_d - ev["p"])
@@ -221,11 +235,11 @@ def _sample(plant: Plant, trajectory: Trajectory, cost: NumericCost, t, y, stop,
     qdd, _ = kkt.solve(cost, M, h, J, a_cmd - Jdqd)
     tau = np.einsum("nij,nj->ni", M, qdd) + h
 
-    arm = plant.arm
-    Jg = geometry.jacobian(arm, q)
-    tip = geometry.joint_positions(arm, q)[:, -1]
-    tip_acc = np.einsum("nij,nj->ni", Jg, qdd) + geometry.drift(arm, q, qd)
-    energy = geometry.kinetic(arm, q, qd) + geometry.potential(arm, q)
+    arm, K = plant.arm, plant.kinematics
+    Jg = K.jacobian(arm, q)
+    tip = K.tip(arm, q)
+    tip_acc = np.einsum("nij,nj->ni", Jg, qdd) + K.drift(arm, q, qd)
+    energy = K.kinetic(arm, q, qd) + K.potential(arm, q)
     task_speed = np.linalg.norm(np.einsum("nij,nj->ni", np.linalg.pinv(Jg), v_d), axis=1)
     info = dict(info, samples=int(N))
     return Motion(
@@ -257,15 +271,17 @@ def simulate_all(assignment: Assignment, trajectory: Trajectory, plant: Plant, *
 
 
 def arm_poses(plant: Plant, motion: Motion, count: int = 6) -> np.ndarray:
-    """Joint positions (count, n+1, 2) at `count` times spread evenly over the motion."""
+    """Joint positions (count, n+1, 2) at `count` times spread evenly over the motion (a
+    spatial arm's corners, (count, P, 3))."""
     idx = np.unique(np.linspace(0, len(motion.t) - 1, count).round().astype(int))
-    return geometry.joint_positions(plant.arm, motion.q[idx])
+    return plant.kinematics.joint_positions(plant.arm, motion.q[idx])
 
 
 def run(assignment: Assignment, *, model: Model | None = None
         ) -> tuple[dict[str, Motion], dict[str, dict]]:
     """The assignment's trajectory, end to end: simulate every cost and sum each up."""
-    plant = Plant.of(model or derive(assignment.robot), assignment.robot, assignment.values)
+    plant = Plant.of(model or derive(assignment.robot), assignment.robot, assignment.values,
+                     [number(x, assignment.values) for x in assignment.q])
     motions = simulate_all(assignment, assignment.trajectory, plant)
     return motions, {cid: summary(m, assignment.trajectory) for cid, m in motions.items()}
 
@@ -303,7 +319,8 @@ def report_data(assignment: Assignment, model: Model, samples: int = 400, *,
     figures). Raises InputError, naming the file and the line, if the arm lacks a value."""
     trajectory = assignment.trajectory
     try:
-        plant = Plant.of(model, assignment.robot, assignment.values)
+        plant = Plant.of(model, assignment.robot, assignment.values,
+                         [number(x, assignment.values) for x in assignment.q])
     except MissingValues as exc:
         raise assignment.fail("trajectory", "the simulation needs a value for every parameter; "
                               "missing: " + ", ".join(exc.names),
@@ -325,17 +342,18 @@ def report_data(assignment: Assignment, model: Model, samples: int = 400, *,
                  "sigma_min": trajectory.stop.sigma_min,
                  # the state the motion starts from: the assignment's, q̇ included
                  "at_rest": all(x == 0 for x in assignment.qd),
-                 "initial_tip_speed": float(np.hypot(*trajectory.reference(0.0)[1])),
+                 "initial_tip_speed": float(np.linalg.norm(trajectory.reference(0.0)[1])),
                  "initial_joint_speed": float(np.linalg.norm(
                      [number(x, assignment.values) for x in assignment.qd]))}
     if isinstance(path, Line):
         described |= {"start": list(path.start), "end": list(path.end),
-                      "length": float(np.hypot(*np.subtract(path.end, path.start)))}
+                      "length": float(np.linalg.norm(np.subtract(path.end, path.start)))}
     else:
         described |= {"centre": list(path.centre), "radius": path.radius, "turns": path.turns}
     # wall-clock seconds would make results.json differ from build to build
     summaries = {cid: {k: v for k, v in summary(m, trajectory).items() if k != "seconds"}
                  for cid, m in motions.items()}
+    plane = _plane(assignment.robot)
     series = {}
     for cid, m in motions.items():
         idx = np.unique(np.linspace(0, len(m.t) - 1, min(samples, len(m.t))).round().astype(int))
@@ -345,10 +363,21 @@ def report_data(assignment: Assignment, model: Model, samples: int = 400, *,
                        "position_error": figure_data(np.maximum(m.position_error[idx], floor)),
                        "position_error_floor": floor,
                        "stop": None if m.stop is None else m.stop.time,
-                       "poses": figure_data(arm_poses(plant, m))}
+                       "poses": figure_data(arm_poses(plant, m)[..., plane["poses"]])}
     reference = np.array([trajectory.reference(t)[0] for t in np.linspace(0, trajectory.duration, 200)])
     return ({"motion": described, "summary": summaries, "verdict_rule": VERDICT_RULE},
-            {"series": series, "path": figure_data(reference), "duration": trajectory.duration})
+            {"series": series, "path": figure_data(reference[:, plane["path"]]),
+             "duration": trajectory.duration, "axes": plane["axes"]})
+
+
+def _plane(robot) -> dict:
+    """The plane the poses are drawn in: the plane's own, or a spatial arm's first two task
+    coordinates (x–y for [x, y, z], x–z for [x, z]), as indices of the poses' 3-D points and
+    of the path's coordinates, with their names."""
+    if not isinstance(robot, Chain):
+        return {"poses": [0, 1], "path": [0, 1], "axes": ["x", "y"]}
+    first = list(robot.rows[:2])
+    return {"poses": first, "path": [0, 1], "axes": [TASK_ROWS[k] for k in first]}
 
 
 FIGURE_DIGITS = 4  # significant digits of the figures' data, of each series' largest entry

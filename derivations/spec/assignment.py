@@ -10,6 +10,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import sympy as sp
 
 from ..editions import EDITIONS
@@ -332,11 +333,11 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
                      f"acceleration of its coordinates {axes}",
                      accepted=f"{len(rows)} to {chain.MAX_JOINTS} joints (more than {len(rows)} "
                      "make the arm redundant, and the costs choose among the motions)")
-    if top.get("trajectory") is not None:
-        raise r.fail("trajectory", "a motion is not yet simulated for a spatial arm",
-                     accepted="an assignment without it, or a planar arm (robot.links)")
     variants = read_variants(top.get("variants"), r, n, parameters)
     costs = _costs(r, top.get("costs", ["joint", "inertia", "torque"]), n, values)
+    trajectory = None
+    if top.get("trajectory") is not None:
+        trajectory = _spatial_trajectory(r, top, robot, q, qd, costs, values, source, lines)
     for i, cost in enumerate(costs):
         if cost.rule == "absolute":
             raise r.fail(f"costs[{i}]", "the absolute cost weighs the links' absolute angles "
@@ -346,7 +347,32 @@ def _spatial(r: _Reader, top: dict, name, title, course, description, parameters
     return Assignment(name=name, title=title, course=course, description=description,
                       parameters=parameters, robot=robot, q=q, qd=qd, pdd=pdd, costs=costs,
                       source=source, sha256=digest, lines=lines, editions=editions,
-                      trajectory=None, variants=variants)
+                      trajectory=trajectory, variants=variants)
+
+
+def _spatial_trajectory(r: _Reader, top: dict, robot: Chain, q, qd, costs, values, source,
+                        lines) -> Trajectory:
+    """A spatial arm's `trajectory:`: a path of its tool point in the coordinates the task
+    prescribes, from where the numeric transforms put it at the pose (while a parameter of the
+    arm has no value, the start waits, as a planar arm's does)."""
+    if any(k >= chain.POSITION_ROWS for k in robot.rows) or len(robot.rows) < 2:
+        raise r.fail("trajectory", "a motion is simulated for a task of two or three of the "
+                     "tool point's coordinates, not yet for rows of the angular acceleration "
+                     "or a single coordinate", accepted="task.rows of two or three of x, y, z, "
+                     "or no trajectory")
+    from ..numerics import spatial  # the frames, in numbers
+    start = velocity = None
+    if chain.free_symbols(robot) <= set(values):
+        at = np.array([[float(x) for x in q]])
+        arm = spatial.arm(robot, values, at[0])
+        start = spatial.tip(arm, at)[0]
+        velocity = spatial.jacobian(arm, at)[0] @ [float(x) for x in qd]
+    try:
+        return read_trajectory(top["trajectory"], start=start, costs=[c.id for c in costs],
+                               symbols=r.symbols, values=values, velocity=velocity,
+                               axes=[chain.TASK_ROWS[k] for k in robot.rows])
+    except TrajectoryError as exc:
+        raise exc.as_input_error(source, lines) from None
 
 
 def _parameters(r: _Reader, data: Any) -> dict[str, Parameter]:

@@ -67,6 +67,15 @@ POSITION_ROWS = 3  # TASK_ROWS[:3] are the tool point's
 TASK_KEYS = {"pdd", "rows"}  # a spatial arm's `task:`
 
 
+def free_symbols(chain: Chain) -> set:
+    """The parameters an arm's numbers hold (its table, masses, inertias, gravity, tool)."""
+    entries = [*chain.gravity, *chain.tool]
+    for j in chain.joints:
+        entries += [j.a, j.alpha, j.d, j.theta, j.mass, *j.com, *j.inertia, *j.axis,
+                    *(x for o in j.origins for x in o)]
+    return set().union(*(sp.sympify(e).free_symbols for e in entries))
+
+
 def rod(mass: sp.Expr, length: sp.Expr, axis: int = 0) -> sp.Matrix:
     """The inertia about its centre of a thin uniform rod along `axis` (0, 1, 2 = x, y, z)."""
     moment = mass * length**2 / 12

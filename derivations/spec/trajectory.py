@@ -133,19 +133,22 @@ class TimeLaw:
 
 @dataclass(frozen=True)
 class Line:
-    """p(s) = start + s (end − start)."""
-    start: tuple[float, float]
-    end: tuple[float, float]
+    """p(s) = start + s (end − start), in the task's coordinates (two in the plane; those of a
+    spatial arm's task)."""
+    start: tuple[float, ...]
+    end: tuple[float, ...]
 
     def __call__(self, s):
-        """(p, dp/ds, d²p/ds²), each (..., 2)."""
+        """(p, dp/ds, d²p/ds²), each (..., k) for k coordinates."""
         s = np.asarray(s, dtype=float)[..., None]
         a, d = np.asarray(self.start), np.subtract(self.end, self.start)
-        return a + s * d, np.broadcast_to(d, s.shape[:-1] + (2,)), np.zeros(s.shape[:-1] + (2,))
+        k = (len(self.start),)
+        return a + s * d, np.broadcast_to(d, s.shape[:-1] + k), np.zeros(s.shape[:-1] + k)
 
     def describe(self) -> str:
-        return (f"a straight line from ({self.start[0]:.4g}, {self.start[1]:.4g}) m to "
-                f"({self.end[0]:.4g}, {self.end[1]:.4g}) m")
+        def point(p):
+            return "(" + ", ".join(f"{x:.4g}" for x in p) + ")"
+        return f"a straight line from {point(self.start)} m to {point(self.end)} m"
 
 
 @dataclass(frozen=True)
@@ -173,11 +176,11 @@ class Circle:
 class LineSpec:
     """A line as the file gives it: to a point (`to`), by a displacement (`by`), or of a
     `length` along the tip's initial velocity; exactly one."""
-    to: tuple[float, float] | None = None
-    by: tuple[float, float] | None = None
+    to: tuple[float, ...] | None = None
+    by: tuple[float, ...] | None = None
     length: float | None = None
 
-    def along(self, velocity: tuple[float, float] | None) -> LineSpec:
+    def along(self, velocity: tuple[float, ...] | None) -> LineSpec:
         """The line with `length` made a displacement along `velocity` (the tip's at t = 0)."""
         if self.length is None:
             return self
@@ -186,17 +189,17 @@ class LineSpec:
             raise TrajectoryError("path.length", "a line of a length runs along the tip's "
                                   "initial velocity, and the tip starts at rest",
                                   "to: [x, y] or by: [dx, dy] for an arm at rest")
-        return LineSpec(by=(self.length * velocity[0] / speed, self.length * velocity[1] / speed))
+        return LineSpec(by=tuple(self.length * v / speed for v in velocity))
 
-    def at(self, start: tuple[float, float]) -> Line:
+    def at(self, start: tuple[float, ...]) -> Line:
         if self.length is not None:
             raise ValueError("a line of a length is placed by `along` first")
-        end = self.to if self.to is not None else (start[0] + self.by[0], start[1] + self.by[1])
-        if math.hypot(end[0] - start[0], end[1] - start[1]) == 0:
+        end = self.to if self.to is not None else tuple(a + b for a, b in zip(start, self.by))
+        if math.dist(end, start) == 0:
             raise TrajectoryError("path", "the line has zero length",
-                                  "a target other than the start point "
-                                  f"({start[0]:.6g}, {start[1]:.6g})")
-        return Line(start, end)
+                                  "a target other than the start point ("
+                                  + ", ".join(f"{x:.6g}" for x in start) + ")")
+        return Line(tuple(start), tuple(end))
 
 
 @dataclass(frozen=True)
@@ -273,7 +276,7 @@ class Trajectory:
 
     def starting_at(self, start: Sequence[float]) -> Trajectory:
         """The same trajectory from `start` (raises TrajectoryError if the path then fails)."""
-        moved = replace(self, start=(float(start[0]), float(start[1])))
+        moved = replace(self, start=tuple(float(x) for x in start))
         moved.path  # noqa: B018  (what depends on the start is checked here)
         return moved
 
@@ -350,17 +353,20 @@ def initial_rate(path: Line | Circle, velocity: tuple[float, float]) -> float:
     TrajectoryError saying how to make them agree when the velocity is not along the path."""
     speed = math.hypot(*velocity)
     _, tangent, _ = path(0.0)
-    tx, ty = float(tangent[0]), float(tangent[1])
-    norm = math.hypot(tx, ty)
+    t = [float(x) for x in tangent]
+    norm = math.hypot(*t)
     if speed <= 1e-12 * max(norm, 1.0):
         return 0.0
-    cross = (velocity[0] * ty - velocity[1] * tx) / (speed * norm)
-    dot = velocity[0] * tx + velocity[1] * ty
+    dot = sum(v * x for v, x in zip(velocity, t))
+    # the sine of the angle between them: the part of the velocity across the tangent
+    cross = math.hypot(*(v - dot / norm**2 * x for v, x in zip(velocity, t))) / speed
     if abs(cross) > ALIGNED or dot <= 0:
+        shown = ", ".join(f"{v:.6g}" for v in velocity)
+        along = ", ".join(f"{x / norm:.6g}" for x in t)
         raise TrajectoryError(
-            "path", f"the tip starts moving with J(q)q̇ = ({velocity[0]:.6g}, "
-            f"{velocity[1]:.6g}) m/s (state.qd), but the path starts along ({tx / norm:.6g}, "
-            f"{ty / norm:.6g}): the motion would begin with a jump in the tip's velocity",
+            "path", f"the tip starts moving with J(q)q̇ = ({shown}) m/s (state.qd), but the "
+            f"path starts along ({along}): the motion would begin with a jump in the tip's "
+            "velocity",
             "a line {kind: line, length: l} along the initial velocity, a line `by:` or a "
             "circle that starts in its direction, or state.qd with qd = 0 (at rest) or with "
             "the tip moving along the path")
@@ -373,20 +379,23 @@ def read_trajectory(data: Mapping, *, start: Sequence[float] | None, costs: Sequ
                     lengths: Sequence[float] | None = None,
                     symbols: Mapping[str, sp.Symbol] | None = None,
                     values: Mapping | None = None,
-                    velocity: Sequence[float] | None = None) -> Trajectory:
+                    velocity: Sequence[float] | None = None,
+                    axes: Sequence[str] = ("x", "y")) -> Trajectory:
     """Validate the `trajectory:` mapping. start: the tip position at the assignment's pose (m),
     None if unknown; costs: the assignment's cost ids (the default, and what `costs` may name);
     lengths: the link lengths (m), to refuse a path the arm cannot reach; symbols, values: the
     assignment's parameters, so that numbers may be expressions such as "l/2" or "pi/3";
     velocity: the tip's velocity J(q)q̇ at the start (m/s), which the path must continue:
-    refused unless it runs along the path's start, whose time law then starts at that speed.
+    refused unless it runs along the path's start, whose time law then starts at that speed;
+    axes: the coordinates of the path's points (the plane's, or those a spatial arm's task
+    prescribes).
 
     >>> tr = read_trajectory({"path": {"kind": "line", "by": [-1, 0]}, "duration": 5,
     ...                       "dt": "0.01"}, start=(2.0, 0.5), costs=["joint"])
     >>> tr.path.end, tr.law.kind, len(tr.times())
     ((1.0, 0.5), 'quintic', 501)
     """
-    r = _Fields(symbols or {}, values or {})
+    r = _Fields(symbols or {}, values or {}, axes)
     top = r.mapping(data, "", TRAJECTORY_KEYS, {"path", "duration"})
     T = r.positive(top["duration"], "duration", "s")
     dt = r.positive(top.get("dt", min(0.01, T / 100)), "dt", "s")
@@ -401,7 +410,7 @@ def read_trajectory(data: Mapping, *, start: Sequence[float] | None, costs: Sequ
         route = route.along(None if velocity is None else tuple(map(float, velocity)))
     law = _law(r, top.get("law", "quintic"), T)
     if start is not None:
-        start = (float(start[0]), float(start[1]))
+        start = tuple(float(x) for x in start)
         path = route.at(start)  # what the start decides: a zero-length line, a centre at it
         if velocity is not None:
             law = replace(law, rate=initial_rate(path, tuple(map(float, velocity))))
@@ -440,8 +449,9 @@ def read_trajectory(data: Mapping, *, start: Sequence[float] | None, costs: Sequ
 class _Fields:
     """Typed reads of the trajectory mapping, raising TrajectoryError with the field's name."""
 
-    def __init__(self, symbols, values):
+    def __init__(self, symbols, values, axes=("x", "y")):
         self.symbols, self.values = dict(symbols), dict(values)
+        self.axes = tuple(axes)  # the coordinates a point has: the task's
 
     def mapping(self, value, key: str, allowed: set[str], required: set[str] = frozenset()):
         accepted = "keys " + ", ".join(sorted(allowed))
@@ -488,11 +498,12 @@ class _Fields:
                                   f"a number >= 0 in {unit}")
         return x
 
-    def point(self, value, key: str) -> tuple[float, float]:
-        if not isinstance(value, (list, tuple)) or len(value) != 2:
-            raise TrajectoryError(key, f"expected 2 numbers (x, y), got {_kind(value)}",
-                                  "a list [x, y] in metres")
-        return (self.number(value[0], f"{key}[0]"), self.number(value[1], f"{key}[1]"))
+    def point(self, value, key: str) -> tuple[float, ...]:
+        k, names = len(self.axes), ", ".join(self.axes)
+        if not isinstance(value, (list, tuple)) or len(value) != k:
+            raise TrajectoryError(key, f"expected {k} numbers ({names}), got {_kind(value)}",
+                                  f"a list [{names}] in metres, the task's coordinates")
+        return tuple(self.number(x, f"{key}[{i}]") for i, x in enumerate(value))
 
 
 def _route(r: _Fields, data) -> LineSpec | CircleSpec:
@@ -514,6 +525,10 @@ def _route(r: _Fields, data) -> LineSpec | CircleSpec:
             return LineSpec(length=r.positive(spec["length"], "path.length", "m"))
         return LineSpec(by=r.point(spec["by"], "path.by"))
     if kind == "circle":
+        if len(r.axes) != 2:
+            raise TrajectoryError("path.kind", "a circle is read for a task of two coordinates, "
+                                  f"and this task has {len(r.axes)} ({', '.join(r.axes)})",
+                                  "a line (kind: line), or task.rows of two coordinates")
         spec = r.mapping(data, "path", {"kind", "centre", "radius", "start_angle", "turns"},
                          {"turns"})
         if ("centre" in spec) == ("radius" in spec):
