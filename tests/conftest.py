@@ -298,3 +298,11 @@ def homework_full(builds):
     random sample of arms for the checks)."""
     from derivations.editions import EDITIONS
     return builds(HOMEWORK, random_cases=20, claims=CLAIMS, editions=EDITIONS)
+
+
+def without_motion(text: str) -> str:
+    """An assignment's text without its trajectory (from its "# A whole motion" comment to the
+    editions), for a test that changes its task to one a motion is not simulated for."""
+    if "# A whole motion" not in text:
+        return text
+    return text[:text.index("# A whole motion")] + text[text.index("editions:"):]

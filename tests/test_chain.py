@@ -21,7 +21,7 @@ from derivations.spec.chain import Chain, Joint, rod
 from derivations.symbolic import chain, model as planar
 from derivations.symbolic.derivation import derivation
 from derivations.symbolic.solutions import condition_number
-from tests.conftest import HANG, ROOT
+from tests.conftest import HANG, ROOT, without_motion
 
 ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi / 3, sp.pi / 7]
 RIGHT_ANGLES = [0, sp.pi / 2, -sp.pi / 2, sp.pi]  # the textbooks' tables
@@ -407,7 +407,7 @@ def test_a_task_of_some_of_the_tool_points_coordinates_is_those_rows(tmp_path, r
     the checks against Newton–Euler, which read the same rows, pass, and every cost's q̈
     gives the tool point the p̈ of those rows."""
     full = derivation(load(SPATIAL))
-    text = SPATIAL.read_text().replace(
+    text = without_motion(SPATIAL.read_text()).replace(
         "  pdd: [1/2, 0, -1]", f"  rows: [{', '.join(rows)}]\n  pdd: [{', '.join(['1/2'] * len(rows))}]")
     path = tmp_path / "rows.yaml"
     path.write_text(text)
@@ -434,7 +434,7 @@ def test_a_task_with_a_row_of_the_angular_velocity_is_checked_and_met(tmp_path):
     """spatial_four with the task x, z and ω̇_x: its checks pass, every cost's q̈ gives the
     recursion's tool point and last link those accelerations, and a J_ω row of the wrong
     sign fails the finite differences of the numeric transforms' rotation."""
-    text = SPATIAL.read_text().replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n"
+    text = without_motion(SPATIAL.read_text()).replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n"
                                        "  pdd: [1/2, -1, 1]")
     path = tmp_path / "angular.yaml"
     path.write_text(text)

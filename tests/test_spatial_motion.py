@@ -15,7 +15,7 @@ from derivations.report.verify import verify_report
 from derivations.simulation.trajectory import run
 from derivations.spec.assignment import load
 from derivations.symbolic.derivation import derivation
-from tests.conftest import HANG, ROOT
+from tests.conftest import HANG, ROOT, without_motion
 
 SCARA = ROOT / "data" / "scara.yaml"
 SPATIAL = ROOT / "data" / "spatial_four.yaml"
@@ -24,7 +24,8 @@ LINE = "trajectory:\n  path: {kind: line, length: 0.15}\n  duration: 2\n  dt: 0.
 
 def _with(tmp_path, source, text: str, name="moving.yaml"):
     path = tmp_path / name
-    path.write_text(source.read_text().replace("\neditions:", "\n" + text + "editions:", 1))
+    path.write_text(without_motion(source.read_text()).replace("\neditions:",
+                                                                "\n" + text + "editions:", 1))
     return path
 
 
@@ -88,8 +89,8 @@ def test_a_path_that_does_not_fit_the_task_is_named(tmp_path, text, key, words):
 
 
 def test_a_motion_of_a_task_with_an_angular_row_is_refused(tmp_path):
-    text = SPATIAL.read_text().replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n"
-                                       "  pdd: [1/2, -1, 1]")
+    text = without_motion(SPATIAL.read_text()).replace(
+        "  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n  pdd: [1/2, -1, 1]")
     path = tmp_path / "angular.yaml"
     path.write_text(text.replace("\neditions:", "\n" + LINE + "editions:", 1))
     with pytest.raises(InputError) as caught:

@@ -17,7 +17,7 @@ from derivations.report.verify import verify_report
 from derivations.results.serialise import geometry
 from derivations.spec.assignment import load
 from derivations.symbolic.chain import derive
-from tests.conftest import HANG, ROOT
+from tests.conftest import HANG, ROOT, without_motion
 
 SPATIAL = ROOT / "data" / "spatial_four.yaml"
 
@@ -120,7 +120,7 @@ def test_the_report_states_the_table_and_the_spatial_model(built):
         assert planar not in md
     zh = (built / "spatial_four.zh.md").read_text()
     assert "机械臂在空间中有 4 个关节（关节 3 为移动关节，其余为转动关节）" in zh
-    assert "改进 Denavit–Hartenberg 约定" in zh and "平面" not in zh.split("# 记号")[0]
+    assert "改进 Denavit–Hartenberg 约定" in zh and "平面" not in zh.split("# 符号说明")[0]
 
 
 def test_every_equation_of_a_spatial_report_is_the_computation(built):
@@ -166,7 +166,7 @@ def test_the_report_of_a_task_with_an_angular_row_says_what_j_holds(tmp_path):
     """spatial_four with the task x, z and ω̇_x: the problem names the three rows and their
     units, the model says that J holds ∂p/∂q and then J_ω's row, and every equation of both
     editions is the computation."""
-    text = SPATIAL.read_text()
+    text = without_motion(SPATIAL.read_text())
     path = tmp_path / "spatial_four.yaml"
     path.write_text(text.replace("  pdd: [1/2, 0, -1]", "  rows: [x, z, wx]\n  pdd: [1/2, -1, 1]"))
     out = tmp_path / "out"
