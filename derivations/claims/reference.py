@@ -10,7 +10,7 @@ import numpy as np
 import sympy as sp
 
 from ..notation import latex as to_latex
-from ..spec.claims import QUANTITIES
+from ..spec.claims import QUANTITIES, quantity_shape
 from ..numerics.kkt import numeric_cost
 from ..numerics.kkt import solve as kkt
 from ..symbolic.solutions import solve_many
@@ -93,11 +93,7 @@ class Reference:
         if (quantity, cost) in self._values:
             return self._values[(quantity, cost)][0].shape
         model = self.derivation.model
-        n, m = model.dof, model.J.rows  # joints, task rows (p: the tool point's among them)
-        base = quantity.removesuffix("_general")
-        return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1),
-                "M": (n, n), "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n),
-                "p": (model.p.rows, 1), "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[base]
+        return quantity_shape(quantity, model.dof, model.J.rows, model.p.rows)
 
     def numbers(self, quantity: str, cost: str | None) -> np.ndarray:
         """A quantity at the assignment's parameter values, in floating point, flat."""

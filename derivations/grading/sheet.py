@@ -26,7 +26,8 @@ from ..report.render import render
 from ..spec.assignment import load
 from ..spec.chain import POSITION_ROWS, Chain
 from ..spec.claims import (DEFAULT_TOLERANCE, ID_PATTERN, ClaimsFile, Context, ContextSymbol,
-                           DefinitionClaim, FormulaClaim, Statement, ValueClaim)
+                           DefinitionClaim, FormulaClaim, Statement, ValueClaim,
+                           quantity_shape)
 from ..spec.document import read_bounded, read_yaml
 from ..claims.written import SHOWN_UNITS, QUANTITY_UNITS, split_relation
 from ..variants import ID as VARIANT_ID
@@ -42,14 +43,6 @@ ANSWERS = "answers"
 MAX_BYTES = 512 * 1024
 _BLANK = re.compile(r"^\s*(?:[-*]\s+)?`?([A-Za-z_][A-Za-z0-9_]*(?:/[A-Za-z0-9_.*-]+)?)`?\s*"
                     r"(?:=|:)\s?(.*)$")
-
-
-def _shape(quantity: str, n: int, m: int, k: int) -> tuple[int, int]:
-    """The shape of a quantity of an arm of n joints and a task of m rows, k of them the tool
-    point's (the others a spatial arm's angular rows)."""
-    return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1), "M": (n, n),
-            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n), "p": (k, 1),
-            "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[quantity.removesuffix("_general")]
 
 
 def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str) -> dict:
@@ -74,7 +67,8 @@ def sheet_context(assignment, key: AnswerKey, variant: str | None, edition: str)
         return s
 
     for item in key.items:
-        rows, cols = _shape(item.quantity, n, len(assignment.pdd), tip) if item.kind == "value" else (None, None)
+        rows, cols = (quantity_shape(item.quantity, n, len(assignment.pdd), tip)
+                      if item.kind == "value" else (None, None))
         unit = QUANTITY_UNITS.get(item.quantity or "")
         section(item.cost)["entries"].append({
             "name": item.name, "kind": item.kind, "quantity": item.quantity, "rows": rows,

@@ -29,7 +29,8 @@ from .document import read_document
 
 __all__ = ["read", "ClaimsFile", "Claim", "ValueClaim", "DefinitionClaim", "FormulaClaim",
            "Statement", "Context", "ContextSymbol", "Where", "Slip", "NotationSlip", "Tolerance",
-           "KINDS", "QUANTITIES", "ASSUMPTIONS", "SLIP_KINDS", "SLIP_STEPS", "DEFAULT_TOLERANCE"]
+           "KINDS", "QUANTITIES", "quantity_shape", "ASSUMPTIONS", "SLIP_KINDS", "SLIP_STEPS",
+           "DEFAULT_TOLERANCE"]
 
 TOP_KEYS = {"assignment", "submission", "symbols", "sections", "claims", "notation", "variant",
             "rtol", "sigfigs"}
@@ -68,6 +69,22 @@ QUANTITIES: Mapping[str, bool] = MappingProxyType({
     "p_general": False, "Jdot_qd_general": False, "tau_of_qdd": False,
     "M": False, "g": False, "C": False, "h": False, "J": False, "p": False, "Jdot_qd": False,
 })
+
+
+
+def quantity_shape(quantity: str, joints: int, rows: int, tip: int) -> tuple[int, int]:
+    """The shape of a quantity (of QUANTITIES) of an arm of `joints` joints and a task of
+    `rows` rows, `tip` of them the tip's or tool point's (the others a spatial arm's angular
+    rows).
+
+    >>> quantity_shape("J_general", 3, 2, 2), quantity_shape("lambda", 4, 3, 2)
+    ((2, 3), (3, 1))
+    """
+    n, m = joints, rows
+    return {"qdd": (n, 1), "tau": (n, 1), "lambda": (m, 1), "cost": (1, 1), "M": (n, n),
+            "C": (n, n), "g": (n, 1), "h": (n, 1), "J": (m, n), "p": (tip, 1),
+            "Jdot_qd": (m, 1), "tau_of_qdd": (n, 1)}[quantity.removesuffix("_general")]
+
 
 _NO_WHERE: Mapping[str, "Where"] = MappingProxyType({})
 MAX_ANSWER_ENTRIES = 400       # entries of an `answer:` matrix
